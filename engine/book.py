@@ -1,0 +1,388 @@
+"""The one module that touches openpyxl and formulas: render, read and write the workbook.
+
+* :func:`render` turns an :class:`engine.spec.BookSpec` into an .xlsx (``make workbook``).
+* :class:`Book` reads a workbook: raw input values by defined name (formula inputs evaluated with
+  ``formulas``) and the Appendix A tables, validated cell by cell; every message names sheet!cell.
+* :func:`write_results` writes outputs and step logs back, through a temporary file and a rename,
+  and never touches an input cell.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import tempfile
+from pathlib import Path
+
+import openpyxl
+from openpyxl.comments import Comment
+from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.utils import get_column_letter, column_index_from_string
+from openpyxl.utils.cell import coordinate_from_string, range_boundaries
+from openpyxl.workbook.defined_name import DefinedName
+
+from engine import layout
+from engine.errors import InputError
+from engine.spec import BookSpec
+from engine.tables import POLICIES, Table1D, Table2D
+
+# --------------------------------------------------------------------------------------------
+# Rendering
+# --------------------------------------------------------------------------------------------
+_THIN = Side(style="thin", color="999999")
+_BOX = Border(left=_THIN, right=_THIN, top=_THIN, bottom=_THIN)
+STYLES = {
+    "title": dict(font=Font(bold=True, size=14)),
+    "subtitle": dict(font=Font(italic=True, color="555555")),
+    "header": dict(font=Font(bold=True), fill=PatternFill("solid", fgColor="DDDDDD"), border=_BOX,
+                   alignment=Alignment(horizontal="center", wrap_text=True)),
+    "label": dict(font=Font(bold=False)),
+    "section": dict(font=Font(bold=True)),
+    "input": dict(font=Font(color="0000CC", bold=True), fill=PatternFill("solid", fgColor="FFF2CC"), border=_BOX),
+    "output": dict(font=Font(color="006100", bold=True), fill=PatternFill("solid", fgColor="E2EFDA"), border=_BOX),
+    "check": dict(font=Font(color="7F6000"), fill=PatternFill("solid", fgColor="F2F2F2"), border=_BOX),
+    "status": dict(font=Font(bold=True, color="C00000"), alignment=Alignment(wrap_text=True, vertical="top")),
+    "unit": dict(font=Font(italic=True, color="555555")),
+    "note": dict(font=Font(italic=True, color="555555"), alignment=Alignment(wrap_text=False)),
+    "axis": dict(font=Font(bold=True), fill=PatternFill("solid", fgColor="DDEBF7"), border=_BOX),
+    "table": dict(border=_BOX),
+    "formula": dict(font=Font(color="7030A0"), fill=PatternFill("solid", fgColor="EDE2F6"), border=_BOX),
+    "work": dict(font=Font(color="7F7F7F")),
+}
+_FIXED_TIME = _dt.datetime(2000, 3, 15)  # the thesis's date: a fresh build has stable metadata
+
+
+def render(spec: BookSpec, path: Path) -> None:
+    """Write ``spec`` as an .xlsx at ``path`` (atomically)."""
+    wb = openpyxl.Workbook()
+    wb.remove(wb.active)
+    for s in spec.sheets:
+        ws = wb.create_sheet(s.title)
+        for ref, c in s.cells.items():
+            cell = ws[ref]
+            cell.value = c.value
+            for attr, val in STYLES.get(c.style, {}).items():
+                setattr(cell, attr, val)
+            if c.number_format:
+                cell.number_format = c.number_format
+            if c.comment:
+                cell.comment = Comment(c.comment, "tripfuel")
+        for col, w in s.widths.items():
+            ws.column_dimensions[col].width = w
+        for m in s.merges:
+            ws.merge_cells(m)
+        if s.freeze:
+            ws.freeze_panes = s.freeze
+    for name, ref in spec.names.items():
+        wb.defined_names[name] = DefinedName(name, attr_text=ref)
+    wb.properties.created = wb.properties.modified = _FIXED_TIME
+    wb.properties.creator = "tripfuel"
+    _atomic_save(wb, Path(path))
+
+
+def _atomic_save(wb, path: Path) -> None:
+    """Save to a temporary file beside ``path``, fsync it, then rename it over ``path``."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=".tripfuel-", suffix=".xlsx", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            wb.save(fh)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+# --------------------------------------------------------------------------------------------
+# Reading
+# --------------------------------------------------------------------------------------------
+def lock_file(path: Path) -> Path:
+    """LibreOffice's lock file of ``path`` (present while the file is open there)."""
+    path = Path(path)
+    return path.with_name(f".~lock.{path.name}#")
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+class Book:
+    """A workbook opened for reading (formulas kept as written)."""
+
+    def __init__(self, path: Path):
+        self.path = Path(path)
+        if not self.path.exists():
+            raise InputError(f"{self.path}: no such file")
+        if self.path.is_dir():
+            raise InputError(f"{self.path}: is a folder, not an .xlsx workbook")
+        try:
+            self.wb = openpyxl.load_workbook(self.path, data_only=False)
+        except PermissionError:
+            raise InputError(f"{self.path}: cannot be read (permission denied)") from None
+        except Exception as exc:  # zipfile.BadZipFile, KeyError, InvalidFileException, ...
+            raise InputError(f"{self.path}: not a readable .xlsx workbook ({type(exc).__name__}: "
+                             f"{str(exc).splitlines()[0] if str(exc) else 'corrupt'})") from None
+        self._model = None
+        self._solution = None
+
+    # -- defined names ------------------------------------------------------------------------
+    def locate(self, name: str) -> tuple[str, str]:
+        """(sheet, top-left cell) of a defined name; a missing name is an InputError."""
+        dn = self.wb.defined_names.get(name)
+        if dn is None:
+            where = layout.all_defined_names().get(name, "?")
+            raise InputError(f"defined name '{name}' is missing from the workbook (it should point at {where}); "
+                             f"restore it, or rebuild the workbook with 'make workbook'")
+        dests = list(dn.destinations)
+        if not dests:
+            raise InputError(f"defined name '{name}' does not point at a cell ({dn.attr_text})")
+        sheet, rng = dests[0]
+        if sheet not in self.wb.sheetnames:
+            raise InputError(f"defined name '{name}' points at sheet '{sheet}', which does not exist")
+        return sheet, rng.replace("$", "").split(":")[0]
+
+    # -- inputs -------------------------------------------------------------------------------
+    def raw_value(self, name: str):
+        """(value, 'Sheet!A1', formula text or None) of a named cell; formulas are evaluated."""
+        sheet, cell = self.locate(name)
+        v = self.wb[sheet][cell].value
+        ref = f"{sheet}!{cell}"
+        if isinstance(v, str) and v.startswith("="):
+            return self._evaluate(sheet, cell, v), ref, v
+        return v, ref, None
+
+    def _evaluate(self, sheet: str, cell: str, text: str):
+        if self._solution is None:
+            import formulas  # heavy import: only when an input holds a formula
+            try:
+                self._model = formulas.ExcelModel().loads(str(self.path)).finish()
+                self._solution = self._model.calculate()
+            except Exception as exc:
+                raise InputError(f"{sheet}!{cell}: formula {text} could not be evaluated "
+                                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
+        key_tail = f"]{sheet.upper()}'!{cell}"
+        for k, v in self._solution.items():
+            if k.upper().endswith(key_tail.upper()):
+                val = getattr(v, "value", v)
+                try:
+                    val = val[0][0] if hasattr(val, "__getitem__") and not isinstance(val, str) else val
+                except Exception:
+                    pass
+                if hasattr(val, "item"):
+                    val = val.item()
+                if type(val).__name__ == "XlError" or (isinstance(val, str) and val.startswith("#")):
+                    raise InputError(f"{sheet}!{cell}: formula {text} gives {val}")
+                return val
+        raise InputError(f"{sheet}!{cell}: formula {text} could not be evaluated (circular or unresolved reference)")
+
+    # -- tables -------------------------------------------------------------------------------
+    def read_tables(self) -> dict:
+        """Every Appendix A table as a Table1D/Table2D; the polar A.15+A.16 merged under 'polar'.
+
+        A.3 is returned only if its grid holds data.  Errors name sheet!cell.
+        """
+        out = {}
+        for spec in layout.TABLES:
+            if spec.sheet not in self.wb.sheetnames:
+                raise InputError(f"sheet '{spec.sheet}' (Table {spec.key}, {spec.title}) is missing from the workbook")
+            t = self._read_table(spec)
+            if t is not None:
+                out[spec.key] = t
+        out["polar"] = self._merge_polar(out.pop("A.15"), out.pop("A.16"))
+        return out
+
+    def _policy(self, spec) -> str:
+        sheet, cell = self.locate(spec.policy_name)
+        v = self.wb[sheet][cell].value
+        v = (v or "").strip().lower() if isinstance(v, str) else v
+        if v not in POLICIES:
+            raise InputError(f"{sheet}!{cell}: out-of-table policy {v!r} of Table {spec.key}; "
+                             f"allowed: {' or '.join(POLICIES)}")
+        return v
+
+    def _read_table(self, spec):
+        sheet, anchor = self.locate(spec.name)
+        ws = self.wb[sheet]
+        col_letters, r0 = coordinate_from_string(anchor)
+        c0 = column_index_from_string(col_letters)
+        policy = self._policy(spec)
+
+        def ref(r, c):
+            return f"{sheet}!{get_column_letter(c)}{r}"
+
+        def val(r, c):
+            return ws.cell(r, c).value
+
+        def number(r, c, what):
+            v = val(r, c)
+            if isinstance(v, str) and v.strip() == "":
+                v = None
+            if v is None:
+                return None
+            if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
+                raise InputError(f"{ref(r, c)}: a date where {what} belongs (Table {spec.key})")
+            if isinstance(v, str) and v.startswith("="):
+                raise InputError(f"{ref(r, c)}: a formula in Table {spec.key}; table cells must hold numbers")
+            if not _is_number(v):
+                raise InputError(f"{ref(r, c)}: {v!r} is not a number ({what} of Table {spec.key})")
+            return float(v)
+
+        # row axis (down from the anchor)
+        rows, r = [], r0 + 1
+        while number(r, c0, spec.row_axis[2]) is not None:
+            rows.append(number(r, c0, spec.row_axis[2]))
+            r += 1
+        if spec.kind == "1d":
+            return self._read_1d(spec, ws, sheet, r0, c0, rows, policy, number, ref)
+        cols, c = [], c0 + 1
+        while number(r0, c, spec.col_axis[2]) is not None:
+            cols.append(number(r0, c, spec.col_axis[2]))
+            c += 1
+        if spec.optional and not rows and not cols:
+            if any(_is_number(ws.cell(rr, cc).value) for rr in range(r0, r0 + 40) for cc in range(c0, c0 + 20)):
+                raise InputError(f"{ref(r0, c0 + 1)}: Table {spec.key} holds numbers but no axis; put the "
+                                 f"{spec.col_axis[2]} in row {r0} from column {get_column_letter(c0 + 1)} and the "
+                                 f"{spec.row_axis[2]} in column {get_column_letter(c0)} from row {r0 + 1}")
+            return None
+        if len(rows) < 2:
+            raise InputError(f"{ref(r0 + 1 + len(rows), c0)}: Table {spec.key} needs at least two "
+                             f"{spec.row_axis[2]} values in column {get_column_letter(c0)}")
+        if len(cols) < 2:
+            raise InputError(f"{ref(r0, c0 + 1 + len(cols))}: Table {spec.key} needs at least two "
+                             f"{spec.col_axis[2]} values in row {r0}")
+        self._increasing(rows, [ref(r0 + 1 + i, c0) for i in range(len(rows))], spec, spec.row_axis[2])
+        self._increasing(cols, [ref(r0, c0 + 1 + j) for j in range(len(cols))], spec, spec.col_axis[2])
+        values = []
+        for i in range(len(rows)):
+            rr = r0 + 1 + i
+            row = [number(rr, c0 + 1 + j, spec.value) for j in range(len(cols))]
+            extra = val(rr, c0 + 1 + len(cols))
+            if extra is not None and str(extra).strip() != "":
+                raise InputError(f"{ref(rr, c0 + 1 + len(cols))}: a value beyond the last column header "
+                                 f"({ref(r0, c0 + len(cols))}) of Table {spec.key}: wrong shape")
+            idx = [j for j, v in enumerate(row) if v is not None]
+            if not spec.blanks and len(idx) != len(cols):
+                j = next(j for j, v in enumerate(row) if v is None)
+                raise InputError(f"{ref(rr, c0 + 1 + j)}: blank cell in Table {spec.key}, which has no blank cells")
+            if len(idx) < 2:
+                raise InputError(f"{ref(rr, c0)}: row {rows[i]:g} of Table {spec.key} needs at least two numbers")
+            if idx[-1] - idx[0] + 1 != len(idx):
+                j = next(j for j in range(idx[0], idx[-1]) if row[j] is None)
+                raise InputError(f"{ref(rr, c0 + 1 + j)}: blank cell between numbers in Table {spec.key}; "
+                                 f"blanks may only stand at the ends of a row")
+            values.append(row)
+        below = r0 + 1 + len(rows)
+        for j in range(len(cols)):
+            v = val(below, c0 + 1 + j)
+            if v is not None and str(v).strip() != "":
+                raise InputError(f"{ref(below, c0 + 1 + j)}: a value below the last row of Table {spec.key} "
+                                 f"without a {spec.row_axis[2]} label in {ref(below, c0)}: wrong shape")
+        return Table2D(spec.key, spec.title, spec.row_axis[0], spec.row_axis[1], spec.col_axis[0],
+                       spec.col_axis[1], rows, cols, values, policy, spec.value, "", sheet)
+
+    def _read_1d(self, spec, ws, sheet, r0, c0, xs, policy, number, ref):
+        if len(xs) < 2:
+            raise InputError(f"{ref(r0 + 1 + len(xs), c0)}: Table {spec.key} needs at least two rows")
+        self._increasing(xs, [ref(r0 + 1 + i, c0) for i in range(len(xs))], spec, spec.row_axis[2])
+        cols = {}
+        for k, (name, _unit, label) in enumerate(spec.columns):
+            vals = []
+            for i in range(len(xs)):
+                v = number(r0 + 1 + i, c0 + 1 + k, label)
+                if v is None:
+                    raise InputError(f"{ref(r0 + 1 + i, c0 + 1 + k)}: blank cell in Table {spec.key}, which has no blank cells")
+                vals.append(v)
+            cols[name] = vals
+        return Table1D(spec.key, spec.title, spec.row_axis[0], spec.row_axis[1], xs, cols, policy, sheet)
+
+    @staticmethod
+    def _increasing(axis, refs, spec, label):
+        for i in range(1, len(axis)):
+            if not axis[i] > axis[i - 1]:
+                raise InputError(f"{refs[i]}: {label} {axis[i]:g} is not greater than {axis[i - 1]:g} in "
+                                 f"{refs[i - 1]}; the axes of Table {spec.key} must increase strictly")
+
+    @staticmethod
+    def _merge_polar(a: Table2D, b: Table2D) -> Table2D:
+        """Tables A.15 and A.16 as one polar (ERRATA: two halves of one drag polar)."""
+        if a.rows != b.rows:
+            raise InputError(f"{b.sheet}!A8: the Mach rows of Table A.16 must equal those of Table A.15 "
+                             f"(the two halves of one polar)")
+        if not b.cols[0] > a.cols[-1]:
+            raise InputError(f"{b.sheet}!B7: the first CL of Table A.16 ({b.cols[0]:g}) must exceed the last CL "
+                             f"of Table A.15 ({a.cols[-1]:g})")
+        values = [list(ra) + list(rb) for ra, rb in zip(a.values, b.values)]
+        policy = "error" if "error" in (a.policy, b.policy) else "extrapolate"
+        return Table2D("A.15/A.16", "High speed drag polar", a.row_name, a.row_unit, a.col_name, a.col_unit,
+                       a.rows, a.cols + b.cols, values, policy, a.value_name, "", f"{a.sheet}/{b.sheet}")
+
+    def formula_values(self, refs: list[tuple[str, str]]) -> dict:
+        """Values of formula cells [(sheet, cell)], computed by ``formulas`` from the file as saved."""
+        import formulas
+        model = formulas.ExcelModel().loads(str(self.path)).finish()
+        sol = model.calculate()
+        out = {}
+        wanted = {f"]{s.upper()}'!{c.upper()}": (s, c) for s, c in refs}
+        for k, v in sol.items():
+            ku = k.upper()
+            for tail, sc in wanted.items():
+                if ku.endswith(tail):
+                    val = getattr(v, "value", v)
+                    try:
+                        val = val[0][0]
+                    except Exception:
+                        pass
+                    out[sc] = val.item() if hasattr(val, "item") else val
+        return out
+
+
+# --------------------------------------------------------------------------------------------
+# Writing
+# --------------------------------------------------------------------------------------------
+def write_results(path: Path, values: dict, logs: dict, out: Path | None = None, force: bool = False) -> Path:
+    """Write named output ``values`` and step ``logs`` into the workbook; return the path written.
+
+    ``values``: defined name -> value (only output names are accepted).
+    ``logs``: macro sheet -> list of rows (the first row is the header), written from the sheet's
+    ``<macro>_log`` anchor after clearing the old log.  The write goes to a temporary file and is
+    renamed over the target; if LibreOffice holds the file open (its lock file exists), nothing is
+    written unless ``force``.
+    """
+    path = Path(path)
+    target = Path(out) if out else path
+    for p in {path, target}:
+        if lock_file(p).exists() and not force:
+            raise InputError(f"{p}: the file is open in LibreOffice ({lock_file(p).name} exists); close it "
+                             f"first, or use --force; nothing was written")
+    if not os.access(target.parent, os.W_OK):
+        raise InputError(f"{target.parent}: folder is not writable; nothing was written")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise InputError(f"{target}: file is read-only; nothing was written")
+    output_names = {f.name for f in layout.OUTPUT_FIELDS}
+    book = Book(path)
+    wb = book.wb
+    for name, v in values.items():
+        if name not in output_names:
+            raise ValueError(f"refusing to write non-output name {name!r}")
+        sheet, cell = book.locate(name)
+        wb[sheet][cell].value = v
+    for macro, rows in logs.items():
+        sheet, anchor = book.locate(layout.log_name(macro))
+        ws = wb[sheet]
+        col_letters, r0 = coordinate_from_string(anchor)
+        c0 = column_index_from_string(col_letters)
+        for row in ws.iter_rows(min_row=r0, max_row=max(ws.max_row, r0)):
+            for cell in row:
+                if cell.column >= c0 and not isinstance(cell, openpyxl.cell.cell.MergedCell):
+                    cell.value = None
+        for i, row in enumerate(rows):
+            for j, v in enumerate(row):
+                c = ws.cell(r0 + i, c0 + j, v)
+                if i == 0:
+                    for attr, val in STYLES["header"].items():
+                        setattr(c, attr, val)
+    _atomic_save(wb, target)
+    return target

@@ -1,0 +1,29 @@
+"""The error kinds of tripfuel and their exit codes (docs/ERRORS.md lists every message)."""
+from __future__ import annotations
+
+
+class TripfuelError(Exception):
+    """Base class: a one-line message for the user, never a traceback."""
+
+    exit_code = 1
+
+
+class InputError(TripfuelError):
+    """Bad input: a cell, an option, a table or a file.  Exit code 2."""
+
+    exit_code = 2
+
+
+class FlightError(TripfuelError):
+    """A mission that cannot be flown (range out of reach, ceiling, no convergence).  Exit code 3."""
+
+    exit_code = 3
+
+
+class ConvergenceError(FlightError):
+    """An iteration that did not meet its tolerance within its cap; no answer is written."""
+
+    def __init__(self, solver: str, unknown: str, tolerance: str, cap: int, residual: str):
+        self.solver, self.unknown, self.tolerance, self.cap, self.residual = solver, unknown, tolerance, cap, residual
+        super().__init__(f"{solver}: {unknown} did not converge to {tolerance} within {cap} iterations "
+                         f"(last residual {residual}); no answer written")

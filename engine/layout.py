@@ -1,0 +1,339 @@
+"""The workbook's layout: every defined name, its sheet and cell, declared in this one place.
+
+The defined names are a public contract (issue "Foundation"): scripts, the engine and later issues
+address the workbook only through them.  This module holds no table data; the numbers of
+Appendix A live once, as CSV under ``workbook/tables/``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+TABLES_DIR = ROOT / "workbook" / "tables"
+DEFAULT_BOOK = ROOT / "workbook" / "aircraft.xlsx"
+
+INPUT_SHEET = "Input"
+MACRO_SHEETS = ("main", "subcruise", "subclides", "subfuel", "subnewton", "subcd",
+                "subidlefnd", "subtakeoff", "check")
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs and outputs of the Input sheet (Figure 3.2)
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Field:
+    """One named cell.
+
+    kind: ``number`` (a finite number), ``unknown`` (a number, 0 or blank = unknown, Table 3.1),
+    ``choice`` (one of ``choices``), ``output`` (written by the engine).
+    ``lo``/``hi`` bound a valid number (inclusive); ``positive`` requires > 0.
+    """
+
+    name: str
+    cell: str
+    label: str
+    unit: str
+    default: object = None
+    kind: str = "number"
+    lo: float | None = None
+    hi: float | None = None
+    positive: bool = False
+    integer: bool = False
+    choices: tuple = ()
+    source: str = ""
+    sheet: str = INPUT_SHEET
+
+    @property
+    def ref(self) -> str:
+        return f"{self.sheet}!{self.cell}"
+
+
+def _f(*args, **kw) -> Field:
+    return Field(*args, **kw)
+
+
+# The mission block of Figure 3.2.  Cells follow the figure: MAJOR MISSION in C..E, DIVERSION in G..I.
+MISSION_FIELDS = (
+    _f("climb_cas1_kt", "C5", "climb schedule CAS1 (below 10000 ft)", "kt", 250, lo=100, hi=400),
+    _f("climb_cas2_kt", "D5", "climb schedule CAS2", "kt", 290, lo=100, hi=400),
+    _f("climb_mach", "E5", "climb schedule Mach", "-", 0.8, lo=0.2, hi=0.9),
+    _f("climb_step_ft", "D6", "climb step size", "ft", 2000, lo=50, hi=10000),
+    _f("cruise_alt_ft", "D7", "cruise altitude", "ft", 35000, lo=1500, hi=42000),
+    _f("cruise_mach", "D8", "cruise Mach", "-", 0.8, lo=0.2, hi=0.9),
+    _f("cruise_step_lb", "D9", "cruise step size", "lb", 2000, lo=10, hi=20000),
+    _f("descent_mach", "C11", "descent schedule Mach", "-", 0.78, lo=0.2, hi=0.9),
+    _f("descent_cas2_kt", "D11", "descent schedule CAS2", "kt", 290, lo=100, hi=400),
+    _f("descent_cas1_kt", "E11", "descent schedule CAS1 (below 10000 ft)", "kt", 250, lo=100, hi=400),
+    _f("descent_step_ft", "D12", "descent step size", "ft", 2000, lo=50, hi=10000),
+    _f("div_climb_cas1_kt", "G5", "diversion climb CAS1 (below 10000 ft)", "kt", 250, lo=100, hi=400),
+    _f("div_climb_cas2_kt", "H5", "diversion climb CAS2", "kt", 290, lo=100, hi=400),
+    _f("div_climb_mach", "I5", "diversion climb Mach", "-", 0.52, lo=0.2, hi=0.9),
+    _f("div_climb_step_ft", "H6", "diversion climb step size", "ft", 2000, lo=50, hi=10000),
+    _f("div_alt_ft", "H7", "diversion cruise altitude", "ft", 20000, lo=1500, hi=42000),
+    _f("div_mach", "H8", "diversion cruise Mach", "-", 0.52, lo=0.2, hi=0.9),
+    _f("div_range_nm", "H9", "diversion range (climb + cruise + descent)", "nm", 200, lo=1, hi=2000),
+    _f("div_cruise_step_lb", "H10", "diversion cruise step size", "lb", 2000, lo=10, hi=20000),
+    _f("div_descent_mach", "G11", "diversion descent schedule Mach", "-", 0.52, lo=0.2, hi=0.9),
+    _f("div_descent_cas2_kt", "H11", "diversion descent schedule CAS2", "kt", 290, lo=100, hi=400),
+    _f("div_descent_cas1_kt", "I11", "diversion descent schedule CAS1 (below 10000 ft)", "kt", 250, lo=100, hi=400),
+    _f("div_descent_step_ft", "H12", "diversion descent step size", "ft", 2000, lo=50, hi=10000),
+)
+
+WEIGHT_FIELDS = (
+    _f("oew", "C14", "Oper. empty W.", "lb", 128730, positive=True),
+    _f("mtow", "J14", "max. take-off weight", "lb", 255000, positive=True),
+    _f("max_payload", "J15", "max. payload", "lb", 56600, positive=True),
+    _f("max_fuel", "J16", "max. fuel weight", "lb", 77422, positive=True),
+    _f("contingency_err_pct", "J18", "ERRORS: contingency fuel", "%", 0.1, positive=True, hi=10),
+    _f("range_err_nm", "J19", "ERRORS: range", "nm", 1, positive=True, hi=100),
+)
+
+# The INPUT column of Figure 3.2: 0 or blank = unknown (Table 3.1).
+UNKNOWN_FIELDS = (
+    _f("fuel_in", "C17", "Fuel on board", "lb", 70000, kind="unknown", lo=0),
+    _f("payload_in", "C18", "Payload", "lb", 50000, kind="unknown", lo=0),
+    _f("brw_in", "C19", "Brake release w.", "lb", 0, kind="unknown", lo=0),
+    _f("range_in", "C20", "Range", "nm", 0, kind="unknown", lo=0),
+    _f("contingency_in", "C21", "Contingency fuel", "%", 4.0, lo=0, hi=20),
+)
+
+OUTPUT_FIELDS = (
+    _f("fuel_out", "D17", "Fuel on board", "lb", kind="output"),
+    _f("payload_out", "D18", "Payload", "lb", kind="output"),
+    _f("brw_out", "D19", "Brake release w.", "lb", kind="output"),
+    _f("range_out", "D20", "Range", "nm", kind="output"),
+    _f("contingency_out", "D21", "Contingency fuel", "%", kind="output"),
+    _f("fuel_check", "E17", "check: fuel on board", "lb", kind="output"),
+    _f("payload_check", "E18", "check: payload", "lb", kind="output"),
+    _f("brw_check", "E19", "check: brake release w.", "lb", kind="output"),
+    _f("range_check", "E20", "check: range", "nm", kind="output"),
+    _f("contingency_check", "E21", "check: contingency fuel", "%", kind="output"),
+    _f("range_check_diff", "F20", "check - OUTPUT: range", "nm", kind="output"),
+    _f("contingency_check_diff", "F21", "check - OUTPUT: contingency", "%", kind="output"),
+    _f("runtime_out", "J21", "needed time for calculation", "s", kind="output"),
+    _f("status_out", "B2", "status", "", kind="output"),
+    _f("trip_fuel_out", "D24", "trip fuel", "lb", kind="output"),
+    _f("trip_time_out", "D25", "trip time", "min", kind="output"),
+    _f("block_fuel_out", "D26", "block fuel (trip + taxi)", "lb", kind="output"),
+    _f("reserve_fuel_out", "D27", "reserve fuel (diversion, hold, approach)", "lb", kind="output"),
+    _f("iterations_out", "D28", "iterations used", "-", kind="output"),
+    _f("converged_out", "D29", "converged", "-", kind="output"),
+    _f("warnings_out", "B31", "warnings", "", kind="output"),
+)
+
+# Formulas of the outputs in the results block (evaluated by `formulas`, kept as formulas).
+RESULT_FORMULAS = (
+    ("I24", "trip fuel per nm", "lb/nm",
+     '=IF(AND(ISNUMBER(trip_fuel_out),ISNUMBER(range_out)),IF(range_out>0,trip_fuel_out/range_out,""),"")'),
+    ("I25", "trip fuel per seat", "lb",
+     '=IF(AND(ISNUMBER(trip_fuel_out),ISNUMBER(seats)),IF(seats>0,trip_fuel_out/seats,""),"")'),
+    ("I26", "mean trip fuel flow", "lb/hr",
+     '=IF(AND(ISNUMBER(trip_fuel_out),ISNUMBER(trip_time_out)),IF(trip_time_out>0,trip_fuel_out/trip_time_out*60,""),"")'),
+)
+
+# The Assumptions block: everything the thesis needs but does not give (docs/ASSUMPTIONS.md).
+IDLE_READINGS = ("plain", "plus505", "plus505_corrected")
+OVERSHOOT_METHODS = ("takeoff_table", "none")
+ASSUMPTION_FIELDS = (
+    _f("wing_area_ft2", "C36", "wing reference area S", "ft²", 1951, positive=True, hi=100000,
+       source="Boeing 757 fact sheet (ERRATA); alternatives 1994 ft² (185.25 m²), 1991 ft² (A.14 at CL 0.50)"),
+    _f("n_engines", "C37", "number of engines", "-", 2, positive=True, integer=True, hi=8,
+       source="thesis title: twin engine jet transport"),
+    _f("taxi_fuel_lb", "C38", "taxi and run-up fuel", "lb", 900, lo=0, hi=20000,
+       source="ERRATA: derived from all six sample figures (BRW = OEW + payload + fuel - 900 lb)"),
+    _f("approach_fuel_lb", "C39", "approach and landing fuel from 1500 ft, per approach", "lb", 200, lo=0, hi=5000,
+       source="none: default (about 4 min at about 3000 lb/hr); thesis ch. 2.3 gives no value"),
+    _f("approach_time_min", "C40", "approach and landing time from 1500 ft, per approach", "min", 4, lo=0, hi=60,
+       source="none: default; thesis ch. 2.3 gives no value"),
+    _f("idle_ff_reading", "C41", "idle fuel flow reading of the A.11 note", "", "plain", kind="choice",
+       choices=IDLE_READINGS,
+       source="ERRATA: plain = CFF·δT·θT^0.6363 (as eq. 2.4-6); plus505 = CFF + 505·δT·θT^0.6363; "
+              "plus505_corrected = (CFF + 505)·δT·θT^0.6363"),
+    _f("overshoot_method", "C42", "missed approach: overshoot and climb to 1500 ft", "", "takeoff_table",
+       kind="choice", choices=OVERSHOOT_METHODS,
+       source="flowchart C.1 calls subtakeoff in the diversion part (ERRATA): Table A.12 at the landing weight"),
+    _f("hold_time_min", "C43", "hold time at the alternate", "min", 30, positive=True, hi=240,
+       source="ICAO Annex 6, 4.3.6.3 (thesis ch. 2.3)"),
+    _f("hold_alt_ft", "C44", "hold altitude", "ft", 1500, lo=1500, hi=42000,
+       source="ICAO Annex 6, 4.3.6.3 (450 m = 1500 ft); Table A.14 is for 1500 ft"),
+    _f("drag_factor", "C45", "en-route drag factor (scales CD of every airborne segment)", "-", 1.0,
+       positive=True, lo=0.5, hi=2.0, source="thesis Task; 1.00 = the polar as printed"),
+    _f("min_roc_ft_min", "C46", "minimum rate of climb (service ceiling criterion)", "ft/min", 300,
+       positive=True, hi=5000, source="none: default (the usual 300 ft/min climb ceiling)"),
+    _f("seats", "C47", "seats (for fuel per seat)", "-", 200, positive=True, integer=True, hi=1000,
+       source="none: default (payload 50000 lb ≈ 200 passengers × 225 lb + 5000 lb)"),
+    _f("max_iterations", "C48", "iteration cap of every solver", "-", 50, positive=True, integer=True, hi=10000,
+       source="none: default"),
+)
+
+INPUT_FIELDS = MISSION_FIELDS + WEIGHT_FIELDS + UNKNOWN_FIELDS + ASSUMPTION_FIELDS
+ALL_FIELDS = INPUT_FIELDS + OUTPUT_FIELDS
+FIELD_BY_NAME = {f.name: f for f in ALL_FIELDS}
+
+
+# --------------------------------------------------------------------------------------------
+# Appendix A tables: one sheet each, grid anchored at GRID_ANCHOR (the corner cell)
+# --------------------------------------------------------------------------------------------
+GRID_ROW = 7          # header row of every table grid; data from row 8
+POLICY_CELL = "B4"    # the table's out-of-table policy
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    """Metadata of one Appendix A table (its numbers are in ``csv``)."""
+
+    key: str               # "A.9"
+    csv: str               # file under workbook/tables/
+    title: str
+    kind: str              # "cff" (rows Mach, cols F_N/δ), "alt_mach" (rows alt, cols Mach), "polar", "1d"
+    value: str             # quantity with unit
+    row_axis: tuple        # (name, unit, label)
+    col_axis: tuple = ()   # (name, unit, label) for 2-D
+    columns: tuple = ()    # 1-D value columns: ((name, unit, label), ...)
+    policy: str = "error"
+    blanks: bool = False   # may the rows have leading/trailing blanks?
+    alt_ft: float | None = None
+    optional: bool = False  # A.3: may be empty
+    note: str = ""
+
+    @property
+    def sheet(self) -> str:
+        return self.key
+
+    @property
+    def name(self) -> str:
+        return "tbl_" + self.key.replace(".", "").lower()
+
+    @property
+    def policy_name(self) -> str:
+        return "policy_" + self.key.replace(".", "").lower()
+
+
+_MACH = ("mach", "-", "Mach")
+_FN = ("fn_delta_lb", "lb", "F_N/δ (lb/engine)")
+_ALT = ("alt_ft", "ft", "Height (ft)")
+_CFF = "corrected fuel flow (lb/hr/engine)"
+_CFF_NOTE = "Tables A.1 - A.8: the actual fuel flow is equal to corrected fuel flow · δT · θT^0.6363 (eq. 2.4-6)."
+_BOLD_NOTE = ("* Numbers which are not bold were obtained by linear interpolation (thesis); the bold is lost "
+              "in the OCR, so all numbers are data. Empty cells are 'not given'.")
+
+
+def _cff(key, csv, alt, optional=False, note=_CFF_NOTE):
+    return TableSpec(key, csv, f"Corrected Fuel Flow, altitude {alt} ft", "cff", _CFF, _MACH, _FN,
+                     policy="extrapolate", alt_ft=float(alt), optional=optional, note=note)
+
+
+TABLES = (
+    _cff("A.1", "a1_cff_0ft.csv", 0),
+    _cff("A.2", "a2_cff_5000ft.csv", 5000),
+    _cff("A.3", "a3_fragment_cff_10000ft.csv", 10000, optional=True,
+         note=("The body of Table A.3 was lost in the OCR of the thesis. Only one column survives, under a "
+               "header that reads '02000'; its Mach rows and its F_N/δ are unknown, so it is shown at the "
+               "right as a fragment and NOT used. A user who has the real table may paste it into the grid "
+               "below (Mach rows in column A from row 8, F_N/δ in row 7 from column B); the engine then uses "
+               "it at 10000 ft automatically.")),
+    _cff("A.4", "a4_cff_35000ft.csv", 35000),
+    _cff("A.5", "a5_cff_36089ft.csv", 36089),
+    _cff("A.6", "a6_cff_37000ft.csv", 37000),
+    _cff("A.7", "a7_cff_39000ft.csv", 39000),
+    _cff("A.8", "a8_cff_42000ft.csv", 42000),
+    TableSpec("A.9", "a9_max_climb_thrust.csv", "Maximum climb thrust*", "alt_mach",
+              "net thrust/δ per engine (lb)", _ALT, _MACH, policy="extrapolate", blanks=True, note=_BOLD_NOTE),
+    TableSpec("A.10", "a10_idle_thrust.csv", "Minimum idle inflight thrust*", "alt_mach",
+              "net thrust/δ per engine (lb)", _ALT, _MACH, policy="extrapolate", blanks=True, note=_BOLD_NOTE),
+    TableSpec("A.11", "a11_idle_cff.csv", "Minimum corrected idle fuel flow*", "alt_mach",
+              "minimum corrected idle fuel flow per engine (lb/hr/eng.)", _ALT, _MACH, policy="extrapolate",
+              blanks=True,
+              note=("Note (OCR): 'the actual fuel flow is equal to corrected fuel flow + 505·δT·θT^0.6363'. "
+                    "Its reading is the Input sheet's idle_ff_reading (see ERRATA). " + _BOLD_NOTE)),
+    TableSpec("A.12", "a12_takeoff.csv", "Time and fuel from brake release to 1500 ft, final speed 250 KCAS",
+              "1d", "fuel (lb), time (min)", ("w_delta_lb", "lb", "Weight/delta (lb)"),
+              columns=(("fuel_lb", "lb", "Fuel (lb)"), ("time_min", "min", "Time (min)")), policy="extrapolate"),
+    TableSpec("A.13", "a13_takeoff_backward.csv",
+              "Time and fuel from 1500 ft to brake release (for backwards calculation)",
+              "1d", "fuel (lb), time (min)", ("w_delta_lb", "lb", "Weight/delta (lb)"),
+              columns=(("fuel_lb", "lb", "Fuel (lb)"), ("time_min", "min", "Time (min)")), policy="extrapolate"),
+    TableSpec("A.14", "a14_hold_mach.csv", "Recommended holding speed at 1500 ft", "1d", "Mach",
+              ("w_delta_lb", "lb", "Weight/delta (lb)"), columns=(("mach", "-", "Mach"),), policy="error"),
+    TableSpec("A.15", "a15_polar_low_cl.csv", "High speed drag polare (CL 0.15 - 0.55)", "polar",
+              "drag coefficient (-)", _MACH, ("cl", "-", "Lift coefficient"), policy="error", blanks=True),
+    TableSpec("A.16", "a16_polar_high_cl.csv", "High speed drag polare (CL 0.60 - 1.00)", "polar",
+              "drag coefficient (-)", _MACH, ("cl", "-", "Lift coefficient"), policy="error", blanks=True),
+)
+TABLE_BY_KEY = {t.key: t for t in TABLES}
+CFF_KEYS = tuple(t.key for t in TABLES if t.kind == "cff")
+A3_FRAGMENT_COL = "AA"  # column where the surviving A.3 fragment is shown (not part of the grid)
+
+
+# --------------------------------------------------------------------------------------------
+# Macro sheets: parameter block from row 4, step log from LOG_ROW
+# --------------------------------------------------------------------------------------------
+LOG_ROW = 30  # header row of every macro sheet's step log; the log's anchor is named "<macro>_log"
+
+MACRO_TITLES = {
+    "main": ("main", "The main macro: the mission of ch. 2.3 and 3.2 (flowcharts C.1-C.3)"),
+    "subcruise": ("subcruise", "Cruise and hold by the method of integrated range (ch. 2.4.4, 3.2.1, C.4-C.5)"),
+    "subclides": ("subclides", "Climb and descent, first method of ch. 2.5.5 (ch. 3.2.2, C.6-C.7)"),
+    "subfuel": ("subfuel", "Corrected fuel flow: choice of the four tables (ch. 3.3.2, C.8)"),
+    "subnewton": ("subnewton", "Newton's 4-point interpolation across altitude (ch. 3.3.2, C.9)"),
+    "subcd": ("subcd", "Drag coefficient from Mach and CL, Tables A.15/A.16 (ch. 3.3.1)"),
+    "subidlefnd": ("subidlefnd", "Max. climb thrust, idle thrust and idle fuel flow, Tables A.9-A.11 (ch. 3.3.3)"),
+    "subtakeoff": ("subtakeoff", "Fuel and time from brake release to 1500 ft, Tables A.12/A.13 (ch. 3.3.4)"),
+    "check": ("check", "The check macro: the solved mission flown forward once, without iteration (ch. 3.2)"),
+}
+
+
+def log_name(macro: str) -> str:
+    return f"{macro}_log"
+
+
+# Live calculators (spreadsheet formulas): input and output cells on their macro sheets.
+CALCULATORS = {
+    "subcd": {"inputs": (("subcd_mach", "C5", "Mach", "-", 0.78), ("subcd_cl", "C6", "CL", "-", 0.5)),
+              "outputs": (("subcd_cd", "C8", "CD", "-"),)},
+    "subidlefnd": {"inputs": (("subidlefnd_alt_ft", "C5", "pressure altitude", "ft", 20000),
+                              ("subidlefnd_mach", "C6", "Mach", "-", 0.6)),
+                   "outputs": (("subidlefnd_climb_fn_delta_lb", "C8", "max. climb F_N/δ per engine (A.9)", "lb"),
+                               ("subidlefnd_idle_fn_delta_lb", "C9", "min. idle F_N/δ per engine (A.10)", "lb"),
+                               ("subidlefnd_idle_cff_lb_hr", "C10", "min. corrected idle fuel flow (A.11)", "lb/hr"))},
+    "subtakeoff": {"inputs": (("subtakeoff_w_delta_lb", "C5", "brake release weight/δ", "lb", 200000),
+                              ("subtakeoff_w1500_delta_lb", "C6", "weight/δ at 1500 ft (backwards)", "lb", 200000)),
+                   "outputs": (("subtakeoff_fuel_lb", "C8", "fuel to 1500 ft (A.12)", "lb"),
+                               ("subtakeoff_time_min", "C9", "time to 1500 ft (A.12)", "min"),
+                               ("subtakeoff_back_fuel_lb", "C10", "fuel, backwards (A.13)", "lb"),
+                               ("subtakeoff_back_time_min", "C11", "time, backwards (A.13)", "min"))},
+}
+CALC_WORK_COL = "F"  # the calculators' intermediate cells stand in columns F..H
+
+
+def all_defined_names() -> dict[str, str]:
+    """Every defined name of the workbook -> 'Sheet'!$C$R reference (ranges for the tables)."""
+    out = {}
+    for f in ALL_FIELDS:
+        out[f.name] = _abs(f.sheet, f.cell)
+    for m in MACRO_SHEETS:
+        out[log_name(m)] = _abs(m, f"A{LOG_ROW}")
+    for m, calc in CALCULATORS.items():
+        for n, cell, *_ in calc["inputs"] + calc["outputs"]:
+            out[n] = _abs(m, cell)
+    return out
+
+
+def _abs(sheet: str, cell: str) -> str:
+    col = "".join(ch for ch in cell if ch.isalpha())
+    row = "".join(ch for ch in cell if ch.isdigit())
+    return f"{quote_sheet(sheet)}!${col}${row}"
+
+
+def quote_sheet(sheet: str) -> str:
+    return f"'{sheet}'" if not sheet.isidentifier() else sheet
+
+
+def col_letter(n: int) -> str:
+    """Column letters of the 1-based column number ``n`` (1 -> A, 27 -> AA)."""
+    s = ""
+    while n > 0:
+        n, r = divmod(n - 1, 26)
+        s = chr(65 + r) + s
+    return s

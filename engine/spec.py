@@ -1,0 +1,42 @@
+"""A plain description of a workbook (cells, styles, names) that :mod:`engine.book` renders.
+
+:mod:`engine.build` composes the description from :mod:`engine.layout` and the CSV tables; only
+:mod:`engine.book` turns it into an .xlsx, so only that module touches openpyxl.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Cell:
+    """A cell's value (a number, text, or a formula string starting with '='), style key and note."""
+
+    value: object = None
+    style: str = ""
+    comment: str | None = None
+    number_format: str | None = None
+
+
+@dataclass
+class SheetSpec:
+    title: str
+    cells: dict = field(default_factory=dict)      # "B7" -> Cell
+    widths: dict = field(default_factory=dict)     # "A" -> width
+    merges: list = field(default_factory=list)     # "B2:J2"
+    freeze: str | None = None
+
+    def put(self, ref: str, value=None, style: str = "", comment: str | None = None,
+            number_format: str | None = None) -> None:
+        self.cells[ref] = Cell(value, style, comment, number_format)
+
+
+@dataclass
+class BookSpec:
+    sheets: list = field(default_factory=list)
+    names: dict = field(default_factory=dict)      # defined name -> "'Sheet'!$A$1[:$B$2]"
+
+    def sheet(self, title: str) -> SheetSpec:
+        s = SheetSpec(title)
+        self.sheets.append(s)
+        return s

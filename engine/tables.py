@@ -1,0 +1,160 @@
+"""Look-up tables of Appendix A, with linear interpolation and a declared out-of-table policy.
+
+The thesis interpolates its PEM tables linearly ("a linear interpolation was found accurate
+enough", ch. 3.3.1; the two-point formula y = (y2-y1)/(x2-x1)(x-x1)+y1).  These classes hold one
+table each, as read from the workbook by :mod:`engine.book`; they never hold data of their own.
+
+Out of table
+------------
+Every table carries a policy for a look-up outside its grid, or inside a blank cell region:
+
+* ``"error"``       - raise :class:`OutOfTable`, naming the table, the axis, the value and the range;
+* ``"extrapolate"`` - extend the nearest interval linearly and report a warning through
+  :func:`engine.diagnostics.warn`, which the console and the workbook show.
+
+Blank cells may only stand at the ends of a row (the thesis's tables A.9-A.11, A.15/A.16 leave
+cells "not given" there); a row's valid span is therefore one contiguous run of numbers.
+
+Scalar look-ups use :mod:`bisect` on tuples of floats: a mission makes thousands of them, and per
+call numpy overhead would dominate.
+"""
+from __future__ import annotations
+
+from bisect import bisect_right
+from typing import Sequence
+
+from engine.diagnostics import warn
+
+POLICIES = ("error", "extrapolate")
+
+
+class OutOfTable(ValueError):
+    """A look-up outside a table whose policy is ``error``."""
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def _interval(axis: Sequence[float], lo: int, hi: int, x: float) -> int:
+    """Index i with axis[i] <= x <= axis[i+1], restricted to axis[lo..hi]; clamps to the end intervals."""
+    i = bisect_right(axis, x, lo, hi + 1) - 1
+    if i < lo:
+        return lo
+    if i >= hi:
+        return hi - 1
+    return i
+
+
+class Table1D:
+    """A one-dimensional table: one abscissa and one or more value columns (Tables A.12-A.14).
+
+    ``x`` is strictly increasing; ``columns`` maps a column name (e.g. ``"fuel_lb"``) to its values.
+    """
+
+    def __init__(self, key: str, title: str, x_name: str, x_unit: str, x: Sequence[float],
+                 columns: dict[str, Sequence[float]], policy: str = "error", sheet: str | None = None):
+        if policy not in POLICIES:
+            raise ValueError(f"{key}: policy {policy!r} not one of {POLICIES}")
+        self.key, self.title, self.x_name, self.x_unit = key, title, x_name, x_unit
+        self.sheet = sheet or key
+        self.x = tuple(float(v) for v in x)
+        self.columns = {k: tuple(float(v) for v in vals) for k, vals in columns.items()}
+        self.policy = policy
+        if len(self.x) < 2:
+            raise ValueError(f"{key}: a table needs at least two rows")
+
+    def _check(self, x: float) -> None:
+        lo, hi = self.x[0], self.x[-1]
+        if lo <= x <= hi:
+            return
+        msg = (f"Table {self.key} ({self.title}): {self.x_name} {_fmt(x)} {self.x_unit} outside "
+               f"the table's range {_fmt(lo)}-{_fmt(hi)} {self.x_unit}")
+        if x != x or self.policy == "error":
+            raise OutOfTable(msg)
+        warn((self.key, self.x_name, "low" if x < lo else "high"), msg + ", extrapolated linearly", x)
+
+    def __call__(self, x: float, column: str) -> float:
+        """Linear interpolation of ``column`` at ``x`` (eq. of ch. 3.3.1)."""
+        self._check(x)
+        xs, ys = self.x, self.columns[column]
+        i = _interval(xs, 0, len(xs) - 1, x)
+        x1, x2 = xs[i], xs[i + 1]
+        return ys[i] + (ys[i + 1] - ys[i]) * (x - x1) / (x2 - x1)
+
+    def inverse(self, y: float, column: str) -> float:
+        """The abscissa at which ``column`` equals ``y`` (the column must be strictly monotone)."""
+        ys, xs = self.columns[column], self.x
+        if ys[0] > ys[-1]:
+            ys, xs = ys[::-1], xs[::-1]
+        inv = Table1D(self.key, self.title, column, "", ys, {"x": xs}, self.policy, self.sheet)
+        return inv(y, "x")
+
+
+class Table2D:
+    """A two-dimensional table: ``values[i][j]`` at ``rows[i]``, ``cols[j]``; ``None`` is blank.
+
+    Interpolation is linear along the columns within each of the two bracketing rows, then
+    linear across the rows (bilinear, as the thesis's subidlefnd, subcd and idlethrust do).
+    """
+
+    def __init__(self, key: str, title: str, row_name: str, row_unit: str, col_name: str,
+                 col_unit: str, rows: Sequence[float], cols: Sequence[float],
+                 values: Sequence[Sequence[float | None]], policy: str = "error",
+                 value_name: str = "", value_unit: str = "", sheet: str | None = None):
+        if policy not in POLICIES:
+            raise ValueError(f"{key}: policy {policy!r} not one of {POLICIES}")
+        self.key, self.title = key, title
+        self.row_name, self.row_unit, self.col_name, self.col_unit = row_name, row_unit, col_name, col_unit
+        self.value_name, self.value_unit = value_name, value_unit
+        self.sheet = sheet or key
+        self.rows = tuple(float(r) for r in rows)
+        self.cols = tuple(float(c) for c in cols)
+        self.values = tuple(tuple(None if v is None else float(v) for v in row) for row in values)
+        self.policy = policy
+        spans = []
+        for i, row in enumerate(self.values):
+            idx = [j for j, v in enumerate(row) if v is not None]
+            if len(idx) < 2 or idx[-1] - idx[0] + 1 != len(idx):
+                raise ValueError(f"{key}: row {self.rows[i]:g} must hold a contiguous run of at least two numbers")
+            spans.append((idx[0], idx[-1]))
+        self.spans = tuple(spans)
+
+    # -- policy -------------------------------------------------------------------------------
+    def _outside(self, axis: str, value: float, unit: str, lo: float, hi: float, where: str) -> None:
+        msg = (f"Table {self.key} ({self.title}): {axis} {_fmt(value)} {unit} outside the range "
+               f"{_fmt(lo)}-{_fmt(hi)} {unit}{where}")
+        if value != value or self.policy == "error":
+            raise OutOfTable(msg)
+        warn((self.key, axis, "low" if value < lo else "high"), msg + ", extrapolated linearly", value)
+
+    def _along_row(self, i: int, c: float) -> float:
+        j0, j1 = self.spans[i]
+        cols, row = self.cols, self.values[i]
+        if not (cols[j0] <= c <= cols[j1]):
+            where = "" if (j0 == 0 and j1 == len(cols) - 1) else f" given at {self.row_name} {_fmt(self.rows[i])} {self.row_unit}"
+            self._outside(self.col_name, c, self.col_unit, cols[j0], cols[j1], where)
+        j = _interval(cols, j0, j1, c)
+        c1, c2 = cols[j], cols[j + 1]
+        if c == c1:
+            return row[j]
+        return row[j] + (row[j + 1] - row[j]) * (c - c1) / (c2 - c1)
+
+    def __call__(self, r: float, c: float) -> float:
+        """Bilinear interpolation at row value ``r`` and column value ``c``."""
+        rows = self.rows
+        if not (rows[0] <= r <= rows[-1]):
+            self._outside(self.row_name, r, self.row_unit, rows[0], rows[-1], "")
+        i = _interval(rows, 0, len(rows) - 1, r)
+        r1, r2 = rows[i], rows[i + 1]
+        if r == r1:
+            return self._along_row(i, c)
+        if r == r2:
+            return self._along_row(i + 1, c)
+        v1 = self._along_row(i, c)
+        v2 = self._along_row(i + 1, c)
+        return v1 + (v2 - v1) * (r - r1) / (r2 - r1)
+
+    def node(self, i: int, j: int) -> float | None:
+        """The printed value at row index ``i`` and column index ``j`` (None where blank)."""
+        return self.values[i][j]
