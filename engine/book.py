@@ -83,8 +83,15 @@ def render(spec: BookSpec, path: Path) -> None:
 def _atomic_save(wb, path: Path) -> None:
     """Save to a temporary file beside ``path``, fsync it, then rename it over ``path``."""
     path = Path(path)
+    if path.exists():
+        mode = path.stat().st_mode & 0o777
+    else:
+        umask = os.umask(0)
+        os.umask(umask)
+        mode = 0o666 & ~umask
     fd, tmp = tempfile.mkstemp(prefix=".tripfuel-", suffix=".xlsx", dir=path.parent)
     try:
+        os.fchmod(fd, mode)
         with os.fdopen(fd, "wb") as fh:
             wb.save(fh)
             fh.flush()

@@ -1,0 +1,35 @@
+# tripfuel - every target creates the virtual environment .venv when it is missing.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+BOOK   ?= workbook/aircraft.xlsx
+STAMP  := $(VENV)/.installed
+
+.PHONY: run test workbook compare sensitivity bench clean
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+run: $(STAMP)
+	$(VENV)/bin/tripfuel recalc $(BOOK)
+
+test: $(STAMP)
+	$(PY) -m pytest
+
+workbook: $(STAMP)
+	$(PY) -m engine.build -o workbook/aircraft.xlsx
+
+compare: $(STAMP)
+	$(VENV)/bin/tripfuel compare
+
+sensitivity: $(STAMP)
+	$(PY) scripts/sensitivity.py
+
+bench: $(STAMP)
+	$(PY) bench/run.py
+
+clean:
+	rm -rf $(VENV) .pytest_cache

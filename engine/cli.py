@@ -1,0 +1,208 @@
+"""The ``tripfuel`` command line.
+
+Every command takes ``--workbook PATH`` and ``--json``.  Bad arguments get a one-line message and
+exit code 2; a mission that cannot be flown exits 3; never a traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from engine import layout
+from engine.errors import InputError, TripfuelError
+from engine.tables import OutOfTable
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2
+        self.exit(2, f"tripfuel: error: {message}\n")
+
+
+def _finite(name):
+    def conv(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} {text!r} is not a number") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{name} {text!r} must be finite")
+        return v
+    return conv
+
+
+def _nonneg(name):
+    base = _finite(name)
+
+    def conv(text):
+        v = base(text)
+        if v < 0:
+            raise argparse.ArgumentTypeError(f"{name} {text!r} must not be negative")
+        return v
+    return conv
+
+
+def _positive(name):
+    base = _finite(name)
+
+    def conv(text):
+        v = base(text)
+        if v <= 0:
+            raise argparse.ArgumentTypeError(f"{name} {text!r} must be greater than 0")
+        return v
+    return conv
+
+
+def _emit(args, data: dict, line: str) -> None:
+    print(json.dumps(data) if args.json else line)
+
+
+def _aircraft(args):
+    from engine import model
+    return model.load(args.workbook).aircraft
+
+
+# --------------------------------------------------------------------------------------------
+# look-up commands (issue "Engine physics")
+# --------------------------------------------------------------------------------------------
+def cmd_isa(args):
+    from engine import isa
+    h = args.alt_ft
+    d = {"alt_ft": h, "temp_k": isa.temperature_k(h), "theta": isa.theta(h), "delta": isa.delta(h),
+         "sigma": isa.sigma(h)}
+    _emit(args, d, f"ISA at {h:g} ft: T = {d['temp_k']:.2f} K, θ = {d['theta']:.5f}, δ = {d['delta']:.5f}, "
+                   f"σ = {d['sigma']:.5f}")
+
+
+def cmd_speed(args):
+    from engine import airspeed
+    given = {k: getattr(args, k) for k in ("cas_kt", "eas_kt", "tas_kt", "mach") if getattr(args, k) is not None}
+    if len(given) != 1:
+        raise InputError("speed: give exactly one of --cas-kt, --eas-kt, --tas-kt, --mach")
+    d = airspeed.convert(args.alt_ft, **given)
+    _emit(args, {"alt_ft": args.alt_ft, **d},
+          f"at {args.alt_ft:g} ft: Mach {d['mach']:.4f}, CAS {d['cas_kt']:.2f} kt, EAS {d['eas_kt']:.2f} kt, "
+          f"TAS {d['tas_kt']:.2f} kt")
+
+
+def cmd_cd(args):
+    from macros import subcd
+    v = subcd.cd_polar(_aircraft(args), args.mach, args.cl)
+    _emit(args, {"mach": args.mach, "cl": args.cl, "cd": v},
+          f"CD = {v:.5f} at Mach {args.mach:g}, CL {args.cl:g} (Tables A.15/A.16)")
+
+
+def cmd_cff(args):
+    from macros import subfuel
+    d = subfuel.cff_detail(_aircraft(args), args.alt_ft, args.mach, args.fn_delta_lb)
+    _emit(args, {"alt_ft": args.alt_ft, "mach": args.mach, "fn_delta_lb": args.fn_delta_lb,
+                 "cff_lb_hr": d["cff_lb_hr"], "tables": list(d["keys"]), "table_values_lb_hr": list(d["values"])},
+          f"corrected fuel flow = {d['cff_lb_hr']:.1f} lb/hr/engine at {args.alt_ft:g} ft, Mach {args.mach:g}, "
+          f"F_N/δ {args.fn_delta_lb:g} lb (tables {', '.join(d['keys'])})")
+
+
+def cmd_thrust(args):
+    from macros import subidlefnd as s
+    ac = _aircraft(args)
+    c, i = s.max_climb_fn_delta_lb(ac, args.alt_ft, args.mach), s.idle_fn_delta_lb(ac, args.alt_ft, args.mach)
+    _emit(args, {"alt_ft": args.alt_ft, "mach": args.mach, "max_climb_fn_delta_lb": c, "idle_fn_delta_lb": i},
+          f"at {args.alt_ft:g} ft, Mach {args.mach:g}: max. climb F_N/δ = {c:.1f} lb/engine (A.9), "
+          f"min. idle F_N/δ = {i:.1f} lb/engine (A.10)")
+
+
+def cmd_idle_fuel(args):
+    from macros import subidlefnd as s
+    ac = _aircraft(args)
+    c = s.idle_cff_lb_hr(ac, args.alt_ft, args.mach)
+    f = s.idle_fuel_flow_lb_hr(ac, args.alt_ft, args.mach)
+    _emit(args, {"alt_ft": args.alt_ft, "mach": args.mach, "idle_cff_lb_hr": c, "idle_fuel_flow_lb_hr": f,
+                 "reading": ac.idle_ff_reading},
+          f"at {args.alt_ft:g} ft, Mach {args.mach:g}: corrected idle fuel flow {c:.1f} lb/hr/engine (A.11), "
+          f"actual {f:.1f} lb/hr/engine (reading '{ac.idle_ff_reading}')")
+
+
+def cmd_takeoff(args):
+    from macros import subtakeoff
+    ac = _aircraft(args)
+    if (args.brw_lb is None) == (args.weight_1500_lb is None):
+        raise InputError("takeoff: give exactly one of --brw-lb or --weight-1500-lb")
+    if args.brw_lb is not None:
+        r, what = subtakeoff.takeoff(ac, args.brw_lb), "weight at 1500 ft"
+    else:
+        r, what = subtakeoff.takeoff_backward(ac, args.weight_1500_lb), "brake release weight"
+    _emit(args, {"fuel_lb": r.fuel_lb, "time_min": r.time_min, "weight_lb": r.weight_lb},
+          f"brake release to 1500 ft: fuel {r.fuel_lb:.1f} lb, time {r.time_min:.3f} min, {what} {r.weight_lb:.1f} lb")
+
+
+def cmd_hold_mach(args):
+    from macros import subcruise
+    m = subcruise.hold_mach(_aircraft(args), args.w_delta_lb)
+    _emit(args, {"w_delta_lb": args.w_delta_lb, "mach": m}, f"holding Mach {m:.4f} at W/δ {args.w_delta_lb:g} lb (A.14)")
+
+
+# --------------------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="tripfuel", description="Trip fuel, trip time, range and payload (Straubinger 2000)")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def add(name, func, help_):
+        sp = sub.add_parser(name, help=help_)
+        sp.add_argument("--workbook", default=str(layout.DEFAULT_BOOK), help="the workbook (default: %(default)s)")
+        sp.add_argument("--json", action="store_true", help="print one JSON object")
+        sp.set_defaults(func=func)
+        return sp
+
+    s = add("isa", cmd_isa, "ISA temperature and ratios at a pressure altitude (eqs. 2.1-7..2.1-13)")
+    s.add_argument("--alt-ft", type=_finite("--alt-ft"), required=True)
+    s = add("speed", cmd_speed, "airspeed conversions (Appendix B)")
+    s.add_argument("--alt-ft", type=_finite("--alt-ft"), required=True)
+    for o in ("--cas-kt", "--eas-kt", "--tas-kt", "--mach"):
+        s.add_argument(o, type=_positive(o))
+    s = add("cd", cmd_cd, "drag coefficient from the polar (subcd, Tables A.15/A.16)")
+    s.add_argument("--mach", type=_positive("--mach"), required=True)
+    s.add_argument("--cl", type=_nonneg("--cl"), required=True)
+    s = add("cff", cmd_cff, "corrected fuel flow per engine (subfuel/subnewton, Tables A.1-A.8)")
+    s.add_argument("--alt-ft", type=_finite("--alt-ft"), required=True)
+    s.add_argument("--mach", type=_positive("--mach"), required=True)
+    s.add_argument("--fn-delta-lb", type=_finite("--fn-delta-lb"), required=True)
+    s = add("thrust", cmd_thrust, "max. climb and min. idle thrust per engine (subidlefnd, A.9/A.10)")
+    s.add_argument("--alt-ft", type=_finite("--alt-ft"), required=True)
+    s.add_argument("--mach", type=_positive("--mach"), required=True)
+    s = add("idle-fuel", cmd_idle_fuel, "min. idle fuel flow per engine (subidlefnd, A.11)")
+    s.add_argument("--alt-ft", type=_finite("--alt-ft"), required=True)
+    s.add_argument("--mach", type=_positive("--mach"), required=True)
+    s = add("takeoff", cmd_takeoff, "fuel and time from brake release to 1500 ft (subtakeoff, A.12/A.13)")
+    s.add_argument("--brw-lb", type=_positive("--brw-lb"))
+    s.add_argument("--weight-1500-lb", type=_positive("--weight-1500-lb"))
+    s = add("hold-mach", cmd_hold_mach, "holding Mach at 1500 ft by W/δ (A.14)")
+    s.add_argument("--w-delta-lb", type=_positive("--w-delta-lb"), required=True)
+    try:
+        from engine import cli_mission
+        cli_mission.register(add)
+    except ImportError as exc:  # pragma: no cover - only while the mission commands are absent
+        if "cli_mission" not in str(exc):
+            raise
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from engine.diagnostics import collecting
+    try:
+        with collecting() as warnings_:
+            rc = args.func(args)
+        for w in warnings_.messages():
+            print(f"warning: {w}", file=sys.stderr)
+        return int(rc or 0)
+    except TripfuelError as exc:
+        print(f"tripfuel {args.command}: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except (OutOfTable, ValueError) as exc:
+        print(f"tripfuel {args.command}: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,115 @@
+"""Read a workbook into typed, validated inputs and an :class:`engine.aircraft.Aircraft`.
+
+Every message names the cell (``Input!C18: payload ...``) and says what is allowed.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from engine import layout
+from engine.aircraft import Aircraft
+from engine.errors import InputError
+
+
+@dataclass
+class Model:
+    """What the engine needs from one workbook."""
+
+    path: Path
+    inputs: dict            # name -> float | int | str | None (None = unknown, Table 3.1)
+    refs: dict              # name -> 'Sheet!A1'
+    formulas: dict          # name -> formula text of inputs that hold one
+    aircraft: Aircraft
+    tables: dict = field(default_factory=dict)
+
+    def ref(self, name: str) -> str:
+        return self.refs.get(name, f"--set {name}")
+
+
+def _describe(v) -> str:
+    return f"'{v}'" if isinstance(v, str) else repr(v)
+
+
+def coerce(f: layout.Field, v, ref: str):
+    """The value of input field ``f`` read as ``v`` at ``ref``, checked; raises InputError."""
+    what = f"{f.label}"
+    if isinstance(v, str) and v.strip() == "":
+        v = None
+    if f.kind == "choice":
+        if not isinstance(v, str) or v.strip().lower() not in f.choices:
+            raise InputError(f"{ref}: {what} is {_describe(v)}; allowed: {', '.join(f.choices)}")
+        return v.strip().lower()
+    if v is None:
+        if f.kind == "unknown":
+            return None
+        raise InputError(f"{ref}: {what} is blank; a number in {f.unit} is required")
+    if isinstance(v, (_dt.datetime, _dt.date, _dt.time)):
+        raise InputError(f"{ref}: {what} holds a date ({v}); a number in {f.unit} is required")
+    if isinstance(v, bool):
+        raise InputError(f"{ref}: {what} holds {v}; a number in {f.unit} is required")
+    if isinstance(v, str):
+        try:
+            v = float(v.strip())
+        except ValueError:
+            raise InputError(f"{ref}: {what} holds text {_describe(v)}; a number in {f.unit} is required") from None
+    if not isinstance(v, (int, float)):
+        raise InputError(f"{ref}: {what} holds {_describe(v)}; a number in {f.unit} is required")
+    v = float(v)
+    if not math.isfinite(v):
+        raise InputError(f"{ref}: {what} is {v}; a finite number in {f.unit} is required")
+    if f.kind == "unknown" and v == 0:
+        return None
+    unit = f" {f.unit}" if f.unit not in ("-", "") else ""
+    if f.kind == "unknown" and v < 0:
+        raise InputError(f"{ref}: {what} {v:g}{unit} is negative; give a positive value, or 0/blank for unknown")
+    if f.positive and v <= 0:
+        raise InputError(f"{ref}: {what} {v:g}{unit} must be greater than 0")
+    if f.lo is not None and v < f.lo:
+        raise InputError(f"{ref}: {what} {v:g}{unit} is below the allowed minimum {f.lo:g}{unit}")
+    if f.hi is not None and v > f.hi:
+        raise InputError(f"{ref}: {what} {v:g}{unit} exceeds the allowed maximum {f.hi:g}{unit}")
+    if f.integer:
+        if v != int(v):
+            raise InputError(f"{ref}: {what} {v:g} must be a whole number")
+        return int(v)
+    return v
+
+
+def read_inputs(book, overrides: dict | None = None) -> tuple[dict, dict, dict]:
+    """(values, refs, formulas) of every input field; ``overrides`` (name -> value) come from --set."""
+    values, refs, forms = {}, {}, {}
+    overrides = dict(overrides or {})
+    for f in layout.INPUT_FIELDS:
+        if f.name in overrides:
+            raw, ref, formula = overrides.pop(f.name), f"--set {f.name}", None
+        else:
+            raw, ref, formula = book.raw_value(f.name)
+        refs[f.name] = ref
+        if formula:
+            forms[f.name] = formula
+        values[f.name] = coerce(f, raw, ref)
+    if overrides:
+        names = ", ".join(sorted(overrides))
+        raise InputError(f"--set {names}: no such input; the inputs are the defined names of the Input sheet "
+                         f"(e.g. cruise_alt_ft, cruise_mach, drag_factor)")
+    return values, refs, forms
+
+
+def aircraft_from(tables: dict, inputs: dict) -> Aircraft:
+    alt_of = {t.key: t.alt_ft for t in layout.TABLES if t.kind == "cff"}
+    return Aircraft.from_tables(tables, alt_of, wing_area_ft2=inputs["wing_area_ft2"],
+                                n_engines=inputs["n_engines"], drag_factor=inputs["drag_factor"],
+                                idle_ff_reading=inputs["idle_ff_reading"])
+
+
+def load(path: Path | str | None = None, overrides: dict | None = None) -> Model:
+    """Open, read and validate a workbook (default: workbook/aircraft.xlsx)."""
+    from engine.book import Book
+    path = Path(path) if path else layout.DEFAULT_BOOK
+    book = Book(path)
+    tables = book.read_tables()
+    values, refs, forms = read_inputs(book, overrides)
+    return Model(path, values, refs, forms, aircraft_from(tables, values), tables)

@@ -1,0 +1,129 @@
+"""main: the mission of ch. 2.3 with ICAO international reserves, for every input type of Table 3.1.
+
+The mission (Figure 2.1): taxi; take-off to 1500 ft (A.12); climb; cruise; descent to 1500 ft;
+approach - the trip - then the reserves: overshoot and climb to 1500 ft; diversion climb, cruise
+and descent (together the diversion range, ERRATA on flowchart C.1); 30 min hold; approach and
+landing.  The contingency fuel, the user's percentage of trip fuel, is still in the tanks after
+the final touch-down.
+
+The solve works backwards as the thesis's own macro does (flowcharts C.1/C.2, ERRATA): from the
+touch-down weight at the alternate (zero-fuel weight + contingency) through the reserves to the
+landing weight at the destination, then the trip.  Its iterations (module ``macros.mission``):
+
+* contingency: C = pct/100 · trip fuel, a fixed point on C (lb);
+* climb distance (fuel from payload and range): the cruise distance is the range less the climb
+  and descent distances; the climb distance is iterated from a first guess;
+* diversion climb distance: the same within the diversion range;
+* payload (from fuel and range): root of range(payload) - range, bracketed by the ranges at zero
+  and at maximum payload (ch. 3.2), by scipy's brentq.
+
+Each iteration stops at 1/100 of the user's ERRORS (contingency %, range nm) and is capped at
+``max_iterations``; a miss raises ConvergenceError and no answer is written.
+"""
+from __future__ import annotations
+
+from scipy.optimize import brentq
+
+from engine.errors import ConvergenceError, FlightError, InputError
+from macros import mission
+from macros.mission import MissionResult
+
+VALID_TYPES = ("fuel + payload -> range", "fuel + brake release weight -> range", "fuel only (no payload) -> range",
+               "brake release weight + payload -> range", "payload + range -> fuel",
+               "fuel + range -> payload")
+
+
+def input_type(inp: dict, refs: dict) -> str:
+    """The Table 3.1 input type from the given (non-zero) values of the INPUT column."""
+    g = {k: inp.get(k) is not None for k in ("fuel_in", "payload_in", "brw_in", "range_in")}
+    F, P, B, R = g["fuel_in"], g["payload_in"], g["brw_in"], g["range_in"]
+    if F and not R and (P or B):
+        if P and B:
+            return "fuel_payload_brw"
+        return "fuel_payload" if P else "fuel_brw"
+    if F and not (P or B or R):
+        return "fuel_only"
+    if B and P and not (F or R):
+        return "brw_payload"
+    if P and R and not (F or B):
+        return "payload_range"
+    if F and R and not (P or B):
+        return "fuel_range"
+    given = [n for n, v in (("fuel", F), ("payload", P), ("brake release weight", B), ("range", R)) if v]
+    cells = ", ".join(refs.get(k, k) for k in ("fuel_in", "payload_in", "brw_in", "range_in"))
+    raise InputError(f"{cells}: the combination given ({', '.join(given) or 'nothing'}) is not an input type of "
+                     f"Table 3.1; valid: {'; '.join(VALID_TYPES)} (an unknown is 0 or blank)")
+
+
+def solve(aircraft, inp: dict, refs: dict | None = None) -> MissionResult:
+    """Solve the mission for the input type of the INPUT column (Table 3.1); see module docstring."""
+    refs = refs or {}
+    ctx = mission.Context(aircraft, inp, refs)
+    ctx.validate()
+    kind = input_type(inp, refs)
+    oew, taxi = inp["oew"], inp["taxi_fuel_lb"]
+    F, P, B, R = (inp.get(k) for k in ("fuel_in", "payload_in", "brw_in", "range_in"))
+    if kind == "fuel_payload_brw":
+        implied = oew + P + F - taxi
+        if abs(implied - B) > 1.0:
+            raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb is inconsistent with fuel and "
+                             f"payload (OEW + payload + fuel - taxi = {implied:.0f} lb); give two of the three")
+        kind = "fuel_payload"
+    if kind == "fuel_only":
+        P, kind = 0.0, "fuel_payload"
+    if kind == "fuel_brw":
+        P = B + taxi - oew - F
+        if P < 0:
+            raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb with fuel {F:.0f} lb implies a "
+                             f"negative payload ({P:.0f} lb); the brake release weight must be at least "
+                             f"OEW + fuel - taxi = {oew + F - taxi:.0f} lb")
+    if kind == "brw_payload":
+        F = B + taxi - oew - P
+        if F <= taxi:
+            raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb with payload {P:.0f} lb leaves "
+                             f"fuel {F:.0f} lb, not more than the taxi fuel {taxi:.0f} lb")
+    if kind in ("fuel_payload", "fuel_brw", "brw_payload"):
+        ctx.check_limits(fuel=F, payload=P)
+        res = ctx.range_from(F, P)
+    elif kind == "payload_range":
+        ctx.check_limits(payload=P)
+        res = ctx.fuel_from(P, R)
+    else:
+        ctx.check_limits(fuel=F)
+        res = _payload_from(ctx, F, R)
+    res.input_type = kind
+    return res
+
+
+def _payload_from(ctx: "mission.Context", fuel: float, range_nm: float) -> MissionResult:
+    """Payload (lb) for given fuel (lb) and range (nm): brentq on range(payload) - range (ch. 3.2)."""
+    inp = ctx.inp
+    p_max = min(inp["max_payload"], inp["mtow"] - inp["oew"] - fuel + inp["taxi_fuel_lb"])
+    if p_max < 0:
+        raise InputError(f"{ctx.ref('fuel_in')}: fuel {fuel:.0f} lb on the empty aircraft exceeds MTOW")
+    r_zero = ctx.range_from(fuel, 0.0)
+    if range_nm > r_zero.range_nm:
+        raise FlightError(f"{ctx.ref('range_in')}: range {range_nm:.0f} nm is out of reach with fuel {fuel:.0f} lb "
+                          f"(even with no payload the range is {r_zero.range_nm:.0f} nm)")
+    r_full = ctx.range_from(fuel, p_max)
+    if range_nm <= r_full.range_nm:
+        raise InputError(f"{ctx.ref('range_in')}: range {range_nm:.0f} nm is shorter than the range at the "
+                         f"largest payload allowed ({p_max:.0f} lb, {r_full.range_nm:.0f} nm); the payload is limited "
+                         f"by max. payload or MTOW, not by fuel")
+    calls = [0]
+    cap = inp["max_iterations"]
+    tol_nm = inp["range_err_nm"]
+
+    def g(p):
+        calls[0] += 1
+        if calls[0] > cap:
+            raise ConvergenceError("main (payload)", "payload", f"{tol_nm * 0.01:g} nm", cap, "n/a")
+        return ctx.range_from(fuel, p).range_nm - range_nm
+
+    p = brentq(g, 0.0, p_max, xtol=0.5, rtol=1e-12, maxiter=cap)
+    res = ctx.range_from(fuel, p)
+    if abs(res.range_nm - range_nm) > tol_nm:
+        raise ConvergenceError("main (payload)", "payload", f"{tol_nm:g} nm", cap,
+                               f"{res.range_nm - range_nm:.3f} nm")
+    res.iterations += calls[0]
+    return res

@@ -1,0 +1,269 @@
+"""The legs of the mission (ch. 2.3) and the backward solves of the main macro (flowcharts C.1/C.2).
+
+:class:`Context` binds the aircraft and the inputs; it flies the reserves backwards from the
+touch-down at the alternate, then the trip, and iterates the contingency (see macros.main).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from engine.errors import ConvergenceError, FlightError, InputError
+from engine.tables import OutOfTable
+from macros import subclides, subtakeoff
+from macros.subclides import Schedule
+from macros.subcruise import subcruise
+
+TRIP = ("taxi", "take-off", "climb", "cruise", "descent", "approach")
+
+
+@dataclass
+class Segment:
+    """One leg in flight order: fuel (lb), time (min), distance (nm), start and end weight (lb)."""
+
+    name: str
+    fuel_lb: float
+    time_min: float
+    distance_nm: float
+    w_start_lb: float
+    w_end_lb: float
+    detail: object = None   # the macro's result (steps) for the step logs
+
+
+@dataclass
+class MissionResult:
+    fuel_on_board_lb: float
+    payload_lb: float
+    brake_release_weight_lb: float
+    range_nm: float
+    contingency_pct: float
+    contingency_lb: float
+    trip_fuel_lb: float
+    trip_time_min: float
+    block_fuel_lb: float
+    reserve_fuel_lb: float
+    zero_fuel_weight_lb: float
+    segments: list
+    iterations: int
+    converged: bool = True
+    input_type: str = ""
+    warnings: list = field(default_factory=list)
+    div_cruise_nm: float = 0.0
+    tod_weight_lb: float = 0.0
+
+
+def _fwd(name, r, w_start, distance=True):
+    """A Segment in flight order from a macro result run forwards or backwards."""
+    fuel, t = abs(r.fuel_lb), abs(r.time_min)
+    d = abs(r.distance_nm) if distance else 0.0
+    hi, lo = max(r.w1_lb, r.w2_lb), min(r.w1_lb, r.w2_lb)
+    return Segment(name, fuel, t, d, hi, lo, r)
+
+
+class Context:
+    """Aircraft + inputs of one solve; ``iterations`` counts every loop pass."""
+
+    def __init__(self, aircraft, inp: dict, refs: dict):
+        self.ac, self.inp, self.refs, self.iterations = aircraft, inp, refs, 0
+        i = inp
+        self.climb = Schedule(i["climb_cas1_kt"], i["climb_cas2_kt"], i["climb_mach"])
+        self.descent = Schedule(i["descent_cas1_kt"], i["descent_cas2_kt"], i["descent_mach"])
+        self.div_climb = Schedule(i["div_climb_cas1_kt"], i["div_climb_cas2_kt"], i["div_climb_mach"])
+        self.div_descent = Schedule(i["div_descent_cas1_kt"], i["div_descent_cas2_kt"], i["div_descent_mach"])
+        self.cap = i["max_iterations"]
+        self.tol_nm = 0.01 * i["range_err_nm"]
+
+    def ref(self, name):
+        return self.refs.get(name, name)
+
+    # -- validation ---------------------------------------------------------------------------
+    def validate(self) -> None:
+        i = self.inp
+        for pre in ("climb", "descent", "div_climb", "div_descent"):
+            c1, c2 = i[f"{pre}_cas1_kt"], i[f"{pre}_cas2_kt"]
+            if c1 > c2:
+                raise InputError(f"{self.ref(pre + '_cas1_kt')}: {pre.replace('_', ' ')} schedule out of order: "
+                                 f"CAS1 {c1:g} kt (below 10000 ft) exceeds CAS2 {c2:g} kt")
+        hold = i["hold_alt_ft"]
+        for name in ("cruise_alt_ft", "div_alt_ft"):
+            if i[name] <= hold:
+                raise InputError(f"{self.ref(name)}: altitude {i[name]:g} ft must be above the 1500 ft of the "
+                                 f"take-off tables and the hold altitude {hold:g} ft")
+
+    def check_limits(self, fuel=None, payload=None) -> None:
+        i = self.inp
+        if payload is not None and payload > i["max_payload"]:
+            raise InputError(f"{self.ref('payload_in')}: payload {payload:.0f} lb exceeds max payload "
+                             f"{i['max_payload']:.0f} lb")
+        if fuel is not None:
+            if fuel > i["max_fuel"]:
+                raise InputError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb exceeds max fuel weight {i['max_fuel']:.0f} lb")
+            if fuel <= i["taxi_fuel_lb"]:
+                raise InputError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb does not exceed the taxi fuel "
+                                 f"{i['taxi_fuel_lb']:.0f} lb")
+        if fuel is not None and payload is not None:
+            brw = i["oew"] + payload + fuel - i["taxi_fuel_lb"]
+            if brw > i["mtow"] + 0.5:
+                raise InputError(f"{self.ref('brw_in')}: brake release weight {brw:.0f} lb (OEW + payload + fuel - taxi) "
+                                 f"exceeds max. take-off weight {i['mtow']:.0f} lb")
+
+    # -- legs ---------------------------------------------------------------------------------
+    def _leg(self, what, func, *a, **kw):
+        try:
+            return func(*a, **kw)
+        except OutOfTable as exc:
+            raise FlightError(f"{what}: {exc}") from None
+        except FlightError as exc:
+            raise FlightError(f"{what}: {exc}") from None
+        except ValueError as exc:
+            raise FlightError(f"{what}: {exc}") from None
+
+    def clides(self, what, kind, sched, w, h1, h2, step):
+        return self._leg(what, subclides.subclides, self.ac, kind, sched, w, h1, h2, step,
+                         self.inp["min_roc_ft_min"] if kind == "climb" else 0.0)
+
+    def cruise(self, what, alt, mach, step, w, **kw):
+        return self._leg(what, subcruise, self.ac, alt, mach, step, w, **kw)
+
+    def approach(self, w_end):
+        """Approach and landing allowance (Assumptions block): Segment ending at ``w_end``."""
+        f, t = self.inp["approach_fuel_lb"], self.inp["approach_time_min"]
+        return Segment("approach", f, t, 0.0, w_end + f, w_end)
+
+    def _tick(self, count: list, solver, unknown, tol, residual):
+        """Count one pass of a loop (``count`` is the loop's own one-element counter) against the cap."""
+        self.iterations += 1
+        count[0] += 1
+        if count[0] > self.cap:
+            raise ConvergenceError(solver, unknown, tol, self.cap, residual)
+
+    # -- reserves, backwards from the touch-down at the alternate (C.1) ----------------------
+    def reserves_backward(self, w_touchdown: float):
+        """Reserve legs in flight order and the landing weight at the destination (lb)."""
+        i = self.inp
+        hold_alt = i["hold_alt_ft"]
+        app2 = self.approach(w_touchdown)
+        app2.name = "approach and landing (alternate)"
+        hold = self.cruise("hold", hold_alt, None, i["div_cruise_step_lb"], app2.w_start_lb,
+                           time_min=-i["hold_time_min"], hold=True)
+        ddesc = self.clides("diversion descent", "descent", self.div_descent, hold.w2_lb, hold_alt,
+                            i["div_alt_ft"], i["div_descent_step_ft"])
+        d_climb, prev, n = 0.0, None, [0]
+        while True:
+            self._tick(n, "main (diversion)", "diversion climb distance", f"{self.tol_nm:g} nm",
+                       "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
+            cruise_nm = i["div_range_nm"] - abs(ddesc.distance_nm) - d_climb
+            if cruise_nm < 0:
+                raise FlightError(f"{self.ref('div_range_nm')}: diversion range {i['div_range_nm']:g} nm is shorter "
+                                  f"than the diversion climb and descent ({d_climb + abs(ddesc.distance_nm):.1f} nm)")
+            dcru = self.cruise("diversion cruise", i["div_alt_ft"], i["div_mach"], i["div_cruise_step_lb"],
+                               ddesc.w2_lb, distance_nm=-cruise_nm)
+            dclimb = self.clides("diversion climb", "climb", self.div_climb, dcru.w2_lb, i["div_alt_ft"], 1500.0,
+                                 i["div_climb_step_ft"])
+            prev, d_climb = d_climb, abs(dclimb.distance_nm)
+            if abs(d_climb - prev) <= self.tol_nm:
+                break
+        legs = [_fwd("diversion climb", dclimb, 0), _fwd("diversion cruise", dcru, 0),
+                _fwd("diversion descent", ddesc, 0), _fwd("hold", hold, 0, distance=False), app2]
+        w = dclimb.w2_lb
+        if i["overshoot_method"] == "takeoff_table":
+            ov = self._leg("overshoot", subtakeoff.takeoff_backward, self.ac, w)
+            legs.insert(0, Segment("overshoot, climb to 1500 ft", ov.fuel_lb, ov.time_min, 0.0, ov.weight_lb, w, ov))
+            w = ov.weight_lb
+        return legs, w, cruise_nm
+
+    # -- the trip -----------------------------------------------------------------------------
+    def _descent_back(self, w_landing):
+        app = self.approach(w_landing)
+        desc = self.clides("descent", "descent", self.descent, app.w_start_lb, 1500.0, self.inp["cruise_alt_ft"],
+                           self.inp["descent_step_ft"])
+        return app, desc
+
+    def _result(self, brw, payload, trip_legs, res_legs, w_land, div_nm, tod):
+        i = self.inp
+        zfw = i["oew"] + payload
+        fuel = brw - zfw + i["taxi_fuel_lb"]
+        taxi = Segment("taxi", i["taxi_fuel_lb"], 0.0, 0.0, brw + i["taxi_fuel_lb"], brw)
+        segs = [taxi] + trip_legs + res_legs
+        trip = brw - w_land
+        cont = res_legs[-1].w_end_lb - zfw
+        rng = sum(s.distance_nm for s in trip_legs)
+        return MissionResult(fuel, payload, brw, rng, 100.0 * cont / trip, cont, trip,
+                             sum(s.time_min for s in trip_legs), trip + i["taxi_fuel_lb"],
+                             w_land - res_legs[-1].w_end_lb, zfw, segs, self.iterations,
+                             div_cruise_nm=div_nm, tod_weight_lb=tod)
+
+    def _contingency_loop(self, payload, trip_of):
+        """Fixed point C = pct/100 * trip(C) (lb); ``trip_of(w_touchdown)`` flies one pass."""
+        i = self.inp
+        zfw = i["oew"] + payload
+        pct = i["contingency_in"] / 100.0
+        c, last, n = pct * 0.3 * (i["mtow"] - zfw), None, [0]
+        while True:
+            self._tick(n, "main", "contingency fuel", f"{0.01 * i['contingency_err_pct']:g} % of trip fuel",
+                       "n/a" if last is None else f"{last:.3f} lb")
+            res = trip_of(zfw + c)
+            c_new = pct * res.trip_fuel_lb
+            last = abs(c_new - c)
+            if last <= 1e-4 * i["contingency_err_pct"] * res.trip_fuel_lb:
+                if abs(res.contingency_pct - i["contingency_in"]) > i["contingency_err_pct"]:
+                    raise ConvergenceError("main", "contingency fuel", f"{i['contingency_err_pct']:g} %", self.cap,
+                                           f"{res.contingency_pct - i['contingency_in']:.3f} %")
+                res.iterations = self.iterations
+                return res
+            c = c_new
+
+    def range_from(self, fuel: float, payload: float) -> MissionResult:
+        """Range (nm) for fuel on board and payload (lb): Table 3.1's range types (C.2)."""
+        i = self.inp
+        brw = i["oew"] + payload + fuel - i["taxi_fuel_lb"]
+        to = self._leg("take-off", subtakeoff.takeoff, self.ac, brw)
+        climb = self.clides("climb", "climb", self.climb, to.weight_lb, 1500.0, i["cruise_alt_ft"], i["climb_step_ft"])
+
+        def one_pass(w_td):
+            res_legs, w_land, div_nm = self.reserves_backward(w_td)
+            app, desc = self._descent_back(w_land)
+            if desc.w2_lb >= climb.w2_lb:
+                raise FlightError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb does not cover the climb, descent and "
+                                  f"reserves at payload {payload:.0f} lb: no range is left for the cruise")
+            cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], climb.w2_lb,
+                              w2_lb=desc.w2_lb)
+            trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, to.weight_lb, to),
+                    _fwd("climb", climb, 0), _fwd("cruise", cru, 0), _fwd("descent", desc, 0), app]
+            return self._result(brw, payload, trip, res_legs, w_land, div_nm, desc.w2_lb)
+        return self._contingency_loop(payload, one_pass)
+
+    def fuel_from(self, payload: float, range_nm: float) -> MissionResult:
+        """Fuel (lb) for payload (lb) and range (nm): backwards to brake release (C.2)."""
+        i = self.inp
+
+        def one_pass(w_td):
+            res_legs, w_land, div_nm = self.reserves_backward(w_td)
+            app, desc = self._descent_back(w_land)
+            d_climb, prev, n = 0.0, None, [0]
+            while True:
+                self._tick(n, "main (fuel)", "climb distance", f"{self.tol_nm:g} nm",
+                           "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
+                cruise_nm = range_nm - abs(desc.distance_nm) - d_climb
+                if cruise_nm <= 0:
+                    raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm is shorter than the climb and "
+                                      f"descent ({abs(desc.distance_nm) + d_climb:.0f} nm)")
+                cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], desc.w2_lb,
+                                  distance_nm=-cruise_nm)
+                climb = self.clides("climb", "climb", self.climb, cru.w2_lb, i["cruise_alt_ft"], 1500.0,
+                                    i["climb_step_ft"])
+                prev, d_climb = d_climb, abs(climb.distance_nm)
+                if abs(d_climb - prev) <= self.tol_nm:
+                    break
+            to = self._leg("take-off", subtakeoff.takeoff_backward, self.ac, climb.w2_lb)
+            brw = to.weight_lb
+            fuel = brw - (i["oew"] + payload) + i["taxi_fuel_lb"]
+            if brw > i["mtow"]:
+                raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm at payload {payload:.0f} lb needs a "
+                                  f"brake release weight of {brw:.0f} lb, above MTOW {i['mtow']:.0f} lb")
+            if fuel > i["max_fuel"]:
+                raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm at payload {payload:.0f} lb needs "
+                                  f"{fuel:.0f} lb of fuel, above max. fuel {i['max_fuel']:.0f} lb")
+            trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, climb.w2_lb, to),
+                    _fwd("climb", climb, 0), _fwd("cruise", cru, 0), _fwd("descent", desc, 0), app]
+            return self._result(brw, payload, trip, res_legs, w_land, div_nm, desc.w2_lb)
+        return self._contingency_loop(payload, one_pass)

@@ -1,0 +1,202 @@
+"""subclides: climb and descent along a CAS1/CAS2/Mach schedule (thesis ch. 2.5, 2.6, 3.2.2, C.6-C.7).
+
+* Climb on maximum climb thrust (Table A.9) with the corrected fuel flow of the tables A.1-A.8
+  at that thrust (subfuel); descent on idle thrust (A.10) and idle fuel flow (A.11).
+* The schedule, e.g. 250/290/0.80: CAS1 below 10000 ft, CAS2 above until the Mach is reached,
+  then the Mach (ch. 2.5.4).  A descent flies the same schedule the other way (0.78/290/250).
+  The speed change at 10000 ft is instantaneous (docs/ASSUMPTIONS.md).
+* The altitude is stepped by the user's step size (ft); 10000 ft and the CAS/Mach crossover
+  altitudes are inserted as step boundaries so that each step lies in one regime.
+* Rate of climb by eq. 2.5-11 with the acceleration factor of eqs. 2.5-14/2.5-15 for the regime.
+* Time by the first method of ch. 2.5.5: v_v linear in h over the step, t = ln(v_v2/v_v1)/m with
+  m = (v_v2 - v_v1)/(h2 - h1) (eq. 2.5-20, slope as corrected in ERRATA for eq. 2.5-18), with two
+  iterations for the weight at the step's end.  Fuel from the mean fuel flow, distance from the
+  mean TAS (still-air distance; cos γ ≈ 1).
+* Backwards (the weight known at the later point of the flight): the results are negative except
+  the weights (ch. 3.2.2).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from scipy.optimize import brentq
+
+from engine import aero, airspeed, isa
+from engine.errors import FlightError
+from macros import subcd, subfuel, subidlefnd
+
+SPEED_CHANGE_ALT_FT = 10000.0   # CAS1 below, CAS2 above (ch. 2.5.4)
+ITERATIONS = 2                  # the first method's two iterations for the end weight (ch. 3.2.2)
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A speed schedule: CAS1 (kt) below 10000 ft, CAS2 (kt) above, Mach limit."""
+
+    cas1_kt: float
+    cas2_kt: float
+    mach: float
+
+    def speed(self, alt_ft: float, below_10k: bool) -> tuple[str, float]:
+        """(regime 'cas' or 'mach', Mach) at ``alt_ft`` on the side of 10000 ft given."""
+        cas = self.cas1_kt if below_10k else self.cas2_kt
+        m = airspeed.mach_from_cas(cas, alt_ft)
+        if m >= self.mach:
+            return "mach", self.mach
+        return "cas", m
+
+    def crossovers(self, lo_ft: float, hi_ft: float) -> list[float]:
+        """Altitudes in (lo, hi) where CAS1 or CAS2 reaches the Mach limit."""
+        out = []
+        for cas, a, b in ((self.cas1_kt, lo_ft, min(hi_ft, SPEED_CHANGE_ALT_FT)),
+                          (self.cas2_kt, max(lo_ft, SPEED_CHANGE_ALT_FT), hi_ft)):
+            if b <= a:
+                continue
+            f = lambda h: airspeed.mach_from_cas(cas, h) - self.mach  # noqa: E731
+            fa, fb = f(a), f(b)
+            if fa < 0 < fb:
+                out.append(brentq(f, a, b, xtol=1e-6))
+        return out
+
+
+@dataclass
+class ClimbPoint:
+    """The state at one altitude of a climb or descent (one line of the step log)."""
+
+    alt_ft: float
+    regime: str
+    cas_kt: float
+    mach: float
+    tas_kt: float
+    weight_lb: float
+    w_delta_lb: float
+    cl: float
+    cd: float
+    drag_delta_lb: float     # D/δ, all engines
+    fn_delta_lb: float       # thrust F_N/δ per engine (A.9 max climb, A.10 idle)
+    cff_lb_hr: float         # corrected fuel flow per engine
+    fuel_flow_lb_hr: float   # actual, all engines
+    facc: float
+    roc_ft_min: float        # dh/dt (negative in a descent)
+
+
+def point(aircraft, kind: str, alt_ft: float, regime: str, mach: float, weight_lb: float) -> ClimbPoint:
+    """State at one altitude: CL (eq. 2.4-4), CD (subcd), thrust (A.9 or A.10), fuel flow
+    (subfuel or A.11, eq. 2.4-6), acceleration factor (eqs. 2.5-14/15), ROC (eq. 2.5-11)."""
+    d = isa.delta(alt_ft)
+    w_delta = weight_lb / d
+    S, n = aircraft.wing_area_ft2, aircraft.n_engines
+    cl = aero.lift_coefficient(w_delta, mach, S)
+    cd = subcd.cd(aircraft, mach, cl)
+    drag = aero.drag_delta_lb(cd, mach, S)
+    if kind == "climb":
+        fn = subidlefnd.max_climb_fn_delta_lb(aircraft, alt_ft, mach)
+        cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
+        ff = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * n
+    else:
+        fn = subidlefnd.idle_fn_delta_lb(aircraft, alt_ft, mach)
+        cff = subidlefnd.idle_cff_lb_hr(aircraft, alt_ft, mach)
+        ff = subidlefnd.idle_fuel_flow_lb_hr(aircraft, alt_ft, mach) * n
+    facc = aero.acceleration_factor(mach, alt_ft, regime)
+    tas = airspeed.tas_from_mach(mach, alt_ft)
+    roc = aero.rate_of_climb_ft_min(n * fn / w_delta, cd / cl, facc, tas)
+    return ClimbPoint(alt_ft, regime, airspeed.cas_from_mach(mach, alt_ft), mach, tas, weight_lb, w_delta,
+                      cl, cd, drag, fn, cff, ff, facc, roc)
+
+
+@dataclass
+class ClimbStep:
+    """One altitude step: its two end points (in run order) and what it took (signed)."""
+
+    start: ClimbPoint
+    end: ClimbPoint
+    time_min: float
+    distance_nm: float
+    fuel_lb: float
+
+
+@dataclass
+class ClimbResult:
+    """Outputs of subclides; backwards runs give negative time, distance and fuel (ch. 3.2.2)."""
+
+    w1_lb: float
+    w2_lb: float
+    fuel_lb: float
+    time_min: float
+    distance_nm: float
+    steps: list = field(default_factory=list)
+
+
+def _nodes(h1: float, h2: float, step_ft: float, breaks: list[float]) -> list[float]:
+    sgn = 1.0 if h2 > h1 else -1.0
+    n = int(math.floor(abs(h2 - h1) / step_ft + 1e-9))
+    nodes = [h1 + sgn * step_ft * k for k in range(n + 1)]
+    if abs(nodes[-1] - h2) > 1e-6:
+        nodes.append(h2)
+    nodes[-1] = h2
+    for b in breaks:
+        if min(h1, h2) < b < max(h1, h2) and all(abs(b - x) > 1e-6 for x in nodes):
+            nodes.append(b)
+    return sorted(nodes, reverse=(sgn < 0))
+
+
+def _step_time_min(h_a: float, h_b: float, vv_a: float, vv_b: float) -> float:
+    """Time (min) from h_a to h_b with v_v linear in h (eq. 2.5-20); negative when run backwards."""
+    dh = h_b - h_a
+    if vv_a * vv_b <= 0:
+        raise ValueError("rate of climb changes sign within a step")
+    if abs(vv_b - vv_a) <= 1e-9 * abs(vv_a):
+        return dh / vv_a
+    m = (vv_b - vv_a) / dh          # ERRATA: eq. 2.5-18's slope is (vv2 - vv1)/(h2 - h1)
+    return math.log(vv_b / vv_a) / m
+
+
+def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: float, h2_ft: float,
+              step_ft: float, min_roc_ft_min: float = 0.0) -> ClimbResult:
+    """Climb (``kind='climb'``) or descent (``'descent'``) from ``h1_ft`` to ``h2_ft`` (ft), the
+    weight ``w1_lb`` (lb) known at ``h1_ft``; step ``step_ft`` (ft).  Ch. 2.5.5 first method, 3.2.2.
+
+    A climb from a higher to a lower altitude, or a descent from a lower to a higher one, runs
+    backwards.  A climb whose rate of climb falls below ``min_roc_ft_min`` raises FlightError.
+    """
+    if kind not in ("climb", "descent"):
+        raise ValueError(f"subclides: kind {kind!r} must be 'climb' or 'descent'")
+    if not step_ft > 0:
+        raise ValueError(f"subclides: step size {step_ft} ft must be greater than 0")
+    forward = (h2_ft > h1_ft) if kind == "climb" else (h2_ft < h1_ft)
+    lo, hi = min(h1_ft, h2_ft), max(h1_ft, h2_ft)
+    nodes = _nodes(h1_ft, h2_ft, step_ft, [SPEED_CHANGE_ALT_FT] + schedule.crossovers(lo, hi))
+    time_sign = 1.0 if forward else -1.0
+    w = w1_lb
+    steps, t_sum, d_sum = [], 0.0, 0.0
+    for h_a, h_b in zip(nodes, nodes[1:]):
+        below = (h_a + h_b) / 2.0 < SPEED_CHANGE_ALT_FT
+        reg_a, m_a = schedule.speed(h_a, below)
+        reg_b, m_b = schedule.speed(h_b, below)
+        pa = point(aircraft, kind, h_a, reg_a, m_a, w)
+        _check_roc(kind, pa, min_roc_ft_min)
+        w_b = w
+        for _ in range(ITERATIONS):
+            pb = point(aircraft, kind, h_b, reg_b, m_b, w_b)
+            _check_roc(kind, pb, min_roc_ft_min)
+            t = _step_time_min(h_a, h_b, pa.roc_ft_min, pb.roc_ft_min)   # signed: < 0 backwards
+            fuel = (pa.fuel_flow_lb_hr + pb.fuel_flow_lb_hr) / 2.0 * t / 60.0
+            w_b = w - fuel
+        pb = point(aircraft, kind, h_b, reg_b, m_b, w_b)
+        dist = (pa.tas_kt + pb.tas_kt) / 2.0 * t / 60.0
+        steps.append(ClimbStep(pa, pb, t, dist, fuel))
+        t_sum, d_sum, w = t_sum + t, d_sum + dist, w_b
+    if time_sign * t_sum < 0:
+        raise FlightError(f"{kind} from {h1_ft:g} ft to {h2_ft:g} ft: negative time; check the schedule")
+    return ClimbResult(w1_lb, w, w1_lb - w, t_sum, d_sum, steps)
+
+
+def _check_roc(kind: str, p: ClimbPoint, min_roc: float) -> None:
+    if kind == "climb" and p.roc_ft_min < min_roc:
+        raise FlightError(f"climb: the rate of climb falls to {p.roc_ft_min:.0f} ft/min at {p.alt_ft:.0f} ft "
+                          f"(weight {p.weight_lb:.0f} lb, Mach {p.mach:.3f}), below the minimum {min_roc:g} ft/min: "
+                          f"that altitude is not reachable at that weight")
+    if kind == "descent" and p.roc_ft_min >= 0:
+        raise FlightError(f"descent: at {p.alt_ft:.0f} ft (weight {p.weight_lb:.0f} lb, Mach {p.mach:.3f}) the "
+                          f"aircraft does not descend on idle thrust (rate {p.roc_ft_min:.0f} ft/min)")

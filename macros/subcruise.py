@@ -1,0 +1,141 @@
+"""subcruise: level flight at constant altitude and Mach, or the hold (thesis ch. 2.4.4, 3.2.1, C.4-C.5).
+
+The method of integrated range: the weight falls in steps of the user's step size (lb); each step
+flies the distance ΔW · mean(SAR), SAR = TAS/Q (eq. 2.4-9; Figures 2.7, 2.8), and the time
+distance/TAS (Figure 2.9).  In the hold the speed is the A.14 Mach for the current W/δ, and each
+step lasts ΔW · mean(1/Q) (eq. 2.4-19, integrated the same way).
+
+The run stops at a given second weight, distance or time; the last step is shortened so that it
+lands exactly on it.  Backwards (a second weight above the first, or a negative distance or time)
+the weight rises step by step; the results are then negative except the weights (ch. 3.2.1).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from scipy.optimize import brentq
+
+from engine import aero, airspeed, isa
+from macros import subcd, subfuel
+
+MAX_STEPS = 100000  # step cap of one segment (a 10 lb step over 1 000 000 lb)
+
+
+def hold_mach(aircraft, w_delta_lb: float) -> float:
+    """Recommended holding Mach by W/δ (lb), Table A.14."""
+    return aircraft.hold(w_delta_lb, "mach")
+
+
+@dataclass
+class CruisePoint:
+    """The state of level flight at one weight (ch. 3.2.1's list of computed parameters)."""
+
+    weight_lb: float
+    mach: float
+    tas_kt: float
+    w_delta_lb: float
+    cl: float
+    cd: float
+    fn_delta_lb: float      # per engine
+    cff_lb_hr: float        # corrected fuel flow per engine
+    fuel_flow_lb_hr: float  # Q, all engines
+    sar_nm_lb: float        # TAS/Q
+
+
+def point(aircraft, alt_ft: float, mach: float | None, weight_lb: float) -> CruisePoint:
+    """Level-flight state at a weight (lb): CL (eq. 2.4-4), CD (subcd), F_N/δ (eq. 2.4-5),
+    corrected and actual fuel flow (subfuel, eq. 2.4-6) and SAR (eq. 2.4-9).
+
+    ``mach`` None: the hold's A.14 Mach for the current W/δ.
+    """
+    d = isa.delta(alt_ft)
+    w_delta = weight_lb / d
+    if mach is None:
+        mach = hold_mach(aircraft, w_delta)
+    cl = aero.lift_coefficient(w_delta, mach, aircraft.wing_area_ft2)
+    cd = subcd.cd(aircraft, mach, cl)
+    fn = aero.fn_delta_per_engine_lb(cd, mach, aircraft.wing_area_ft2, aircraft.n_engines)
+    cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
+    q = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * aircraft.n_engines
+    tas = airspeed.tas_from_mach(mach, alt_ft)
+    return CruisePoint(weight_lb, mach, tas, w_delta, cl, cd, fn, cff, q, tas / q)
+
+
+@dataclass
+class CruiseResult:
+    """Outputs of subcruise; backwards runs give negative fuel, distance and time (ch. 3.2.1)."""
+
+    w1_lb: float
+    w2_lb: float
+    fuel_lb: float
+    distance_nm: float
+    time_min: float
+    steps: list = field(default_factory=list)   # CruisePoint at every step boundary, in run order
+
+
+def _step(aircraft, alt_ft, mach, p0: CruisePoint, dw: float, hold: bool):
+    """(point at the step's end, distance nm, time min) of a step of |dw| lb from p0."""
+    p1 = point(aircraft, alt_ft, mach, p0.weight_lb - dw)
+    a = abs(dw)
+    if hold:
+        t_hr = a * (1.0 / p0.fuel_flow_lb_hr + 1.0 / p1.fuel_flow_lb_hr) / 2.0
+        return p1, t_hr * (p0.tas_kt + p1.tas_kt) / 2.0, t_hr * 60.0
+    dist = a * (p0.sar_nm_lb + p1.sar_nm_lb) / 2.0
+    return p1, dist, dist / ((p0.tas_kt + p1.tas_kt) / 2.0) * 60.0
+
+
+def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb: float, *,
+              w2_lb: float | None = None, distance_nm: float | None = None, time_min: float | None = None,
+              hold: bool = False) -> CruiseResult:
+    """Cruise (or hold, ``hold=True``, Mach from A.14) from weight ``w1_lb`` until ``w2_lb``,
+    ``distance_nm`` or ``time_min`` (exactly one); integrated range, ch. 2.4.4 and 3.2.1.
+
+    Units: altitude ft, step lb, weights lb, distance nm, time min.
+    """
+    given = [v for v in (w2_lb, distance_nm, time_min) if v is not None]
+    if len(given) != 1:
+        raise ValueError("subcruise needs exactly one of the second weight, the distance or the time")
+    if not step_lb > 0:
+        raise ValueError(f"subcruise: step size {step_lb} lb must be greater than 0")
+    if hold:
+        mach = None
+    if w2_lb is not None:
+        sign = 1.0 if w2_lb <= w1_lb else -1.0
+        target, kind = abs(w1_lb - w2_lb), "w"
+    elif distance_nm is not None:
+        sign, target, kind = (1.0 if distance_nm >= 0 else -1.0), abs(distance_nm), "d"
+    else:
+        sign, target, kind = (1.0 if time_min >= 0 else -1.0), abs(time_min), "t"
+    p = point(aircraft, alt_ft, mach, w1_lb)
+    steps, dist, tim, burnt = [p], 0.0, 0.0, 0.0
+    for _ in range(MAX_STEPS):
+        done = {"w": burnt, "d": dist, "t": tim}[kind]
+        remaining = target - done
+        if remaining <= 1e-9 * max(1.0, target):
+            break
+        dw = step_lb
+        if kind == "w":
+            dw = min(step_lb, remaining)
+        p1, dd, dt = _step(aircraft, alt_ft, mach, p, sign * dw, hold)
+        got = dd if kind == "d" else dt
+        if kind != "w" and got > remaining:
+            # shorten the last step so that it lands exactly on the distance or time
+            def excess(x):
+                _p, d_, t_ = _step(aircraft, alt_ft, mach, p, sign * x, hold)
+                return (d_ if kind == "d" else t_) - remaining
+            dw = brentq(excess, 0.0, dw, xtol=1e-9, rtol=1e-12, maxiter=200)
+            p1, dd, dt = _step(aircraft, alt_ft, mach, p, sign * dw, hold)
+            dist, tim, burnt = dist + dd, tim + dt, burnt + dw
+            steps.append(p1)
+            p = p1
+            if kind == "d":
+                dist = target
+            else:
+                tim = target
+            break
+        dist, tim, burnt = dist + dd, tim + dt, burnt + dw
+        steps.append(p1)
+        p = p1
+    else:
+        raise ValueError(f"subcruise: more than {MAX_STEPS} steps; increase the step size")
+    return CruiseResult(w1_lb, p.weight_lb, sign * burnt, sign * dist, sign * tim, steps)

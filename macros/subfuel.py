@@ -1,0 +1,66 @@
+"""subfuel: corrected fuel flow at an altitude, Mach and F_N/δ (thesis ch. 3.3.2, flowchart C.8).
+
+Within each altitude table (A.1, A.2, [A.3], A.4-A.8) the corrected fuel flow is interpolated
+linearly in Mach and F_N/δ (the thesis's *idlethrust* step).  Across altitude, subfuel picks four
+tables and :mod:`macros.subnewton` passes the cubic through them.
+
+The stencil (A.3 is lost, so this is our definition; docs/ASSUMPTIONS.md): for an altitude in
+the interval between the tables k and k+1, the four tables k-1, k, k+1, k+2, shifted inward at
+the ends of the list.  With the tables of the thesis this gives
+
+=====================  =================================
+altitude band (ft)     tables used
+=====================  =================================
+0 - 35000              0, 5000, 35000, 36089   (A.1 A.2 A.4 A.5)
+35000 - 36089          5000, 35000, 36089, 37000
+36089 - 37000          35000, 36089, 37000, 39000
+37000 - 42000          36089, 37000, 39000, 42000
+=====================  =================================
+
+A user who fills in A.3 (10000 ft) gets it used automatically.  At a table's own altitude the
+table's value is returned as it is (no altitude interpolation).  Outside 0 ft - the highest table
+the look-up is an error: a cubic must not extrapolate.
+"""
+from __future__ import annotations
+
+from bisect import bisect_right
+
+from engine.tables import OutOfTable
+from macros.subnewton import newton
+
+
+def stencil(alts_ft, alt_ft: float) -> tuple[int, ...]:
+    """Indices of the (up to) four tables used at ``alt_ft`` (module docstring)."""
+    n = len(alts_ft)
+    if n <= 4:
+        return tuple(range(n))
+    k = bisect_right(alts_ft, alt_ft) - 1
+    k = min(max(k, 0), n - 2)
+    lo = min(max(k - 1, 0), n - 4)
+    return tuple(range(lo, lo + 4))
+
+
+def cff_detail(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> dict:
+    """The corrected fuel flow (lb/hr/engine) with its work: the tables, their values, the result."""
+    alts = aircraft.cff_alts_ft
+    if not (alts[0] <= alt_ft <= alts[-1]):
+        raise OutOfTable(f"corrected fuel flow: altitude {alt_ft:.6g} ft outside the tables' range "
+                         f"{alts[0]:g}-{alts[-1]:g} ft (Tables A.1-A.8)")
+    tables = aircraft.cff_tables
+    for a, t in tables:
+        if a == alt_ft:
+            v = t(mach, fn_delta_lb)
+            return {"alts_ft": (a,), "keys": (t.key,), "values": (v,), "cff_lb_hr": v}
+    idx = stencil(alts, alt_ft)
+    xs = tuple(tables[i][0] for i in idx)
+    ys = tuple(tables[i][1](mach, fn_delta_lb) for i in idx)
+    return {"alts_ft": xs, "keys": tuple(tables[i][1].key for i in idx), "values": ys,
+            "cff_lb_hr": newton(xs, ys, alt_ft)}
+
+
+def cff_lb_hr(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> float:
+    """Corrected fuel flow per engine (lb/hr) at altitude (ft), Mach and F_N/δ per engine (lb).
+
+    Tables A.1-A.8, linear within a table (ch. 3.3.2), Newton 4-point across altitude (C.8, C.9).
+    """
+    return cff_detail(aircraft, alt_ft, mach, fn_delta_lb)["cff_lb_hr"]

@@ -1,0 +1,37 @@
+"""subnewton: Newton's interpolation through four points (thesis ch. 3.3.2, flowchart C.9).
+
+The thesis interpolates the corrected fuel flow across altitude "by Newtons method of the fourth
+order": the cubic through four (altitude, fuel flow) points, in Newton's divided-difference form.
+"""
+from __future__ import annotations
+
+
+def divided_differences(xs, ys) -> list[float]:
+    """Newton coefficients [f[x0], f[x0,x1], f[x0,x1,x2], f[x0..x3]] (flowchart C.9).
+
+    xs: four distinct abscissae (here altitudes in ft); ys: their values (here lb/hr/engine).
+    """
+    if len(xs) != len(ys) or len(xs) < 2:
+        raise ValueError("subnewton needs as many values as abscissae, at least two")
+    if len(set(xs)) != len(xs):
+        raise ValueError(f"subnewton: abscissae must be distinct, got {list(xs)}")
+    coef = [float(y) for y in ys]
+    n = len(xs)
+    for k in range(1, n):
+        for i in range(n - 1, k - 1, -1):
+            coef[i] = (coef[i] - coef[i - 1]) / (xs[i] - xs[i - k])
+    return coef
+
+
+def newton(xs, ys, x: float) -> float:
+    """Value at ``x`` of the polynomial through (xs, ys), Newton form, Horner evaluation (C.9).
+
+    With four points this is the thesis's cubic; it reproduces cubic data exactly and the
+    given points exactly.
+    """
+    coef = divided_differences(xs, ys)
+    n = len(xs)
+    result = coef[-1]
+    for i in range(n - 2, -1, -1):
+        result = result * (x - xs[i]) + coef[i]
+    return result
