@@ -132,8 +132,6 @@ class Book:
         except Exception as exc:  # zipfile.BadZipFile, KeyError, InvalidFileException, ...
             raise InputError(f"{self.path}: not a readable .xlsx workbook ({type(exc).__name__}: "
                              f"{str(exc).splitlines()[0] if str(exc) else 'corrupt'})") from None
-        self._model = None
-        self._solution = None
 
     # -- defined names ------------------------------------------------------------------------
     def locate(self, name: str) -> tuple[str, str]:
@@ -162,28 +160,8 @@ class Book:
         return v, ref, None
 
     def _evaluate(self, sheet: str, cell: str, text: str):
-        if self._solution is None:
-            import formulas  # heavy import: only when an input holds a formula
-            try:
-                self._model = formulas.ExcelModel().loads(str(self.path)).finish()
-                self._solution = self._model.calculate()
-            except Exception as exc:
-                raise InputError(f"{sheet}!{cell}: formula {text} could not be evaluated "
-                                 f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})") from None
-        key_tail = f"]{sheet.upper()}'!{cell}"
-        for k, v in self._solution.items():
-            if k.upper().endswith(key_tail.upper()):
-                val = getattr(v, "value", v)
-                try:
-                    val = val[0][0] if hasattr(val, "__getitem__") and not isinstance(val, str) else val
-                except Exception:
-                    pass
-                if hasattr(val, "item"):
-                    val = val.item()
-                if type(val).__name__ == "XlError" or (isinstance(val, str) and val.startswith("#")):
-                    raise InputError(f"{sheet}!{cell}: formula {text} gives {val}")
-                return val
-        raise InputError(f"{sheet}!{cell}: formula {text} could not be evaluated (circular or unresolved reference)")
+        """Value of a formula cell, computed with ``formulas`` (see :func:`evaluate_formula`)."""
+        return evaluate_formula(self.wb, sheet, cell, text)
 
     # -- tables -------------------------------------------------------------------------------
     def read_tables(self) -> dict:
@@ -327,23 +305,87 @@ class Book:
                        a.rows, a.cols + b.cols, values, policy, a.value_name, "", f"{a.sheet}/{b.sheet}")
 
     def formula_values(self, refs: list[tuple[str, str]]) -> dict:
-        """Values of formula cells [(sheet, cell)], computed by ``formulas`` from the file as saved."""
-        import formulas
-        model = formulas.ExcelModel().loads(str(self.path)).finish()
-        sol = model.calculate()
+        """Values of formula cells [(sheet, cell)] of this workbook, computed with ``formulas``."""
         out = {}
-        wanted = {f"]{s.upper()}'!{c.upper()}": (s, c) for s, c in refs}
-        for k, v in sol.items():
-            ku = k.upper()
-            for tail, sc in wanted.items():
-                if ku.endswith(tail):
-                    val = getattr(v, "value", v)
-                    try:
-                        val = val[0][0]
-                    except Exception:
-                        pass
-                    out[sc] = val.item() if hasattr(val, "item") else val
+        for sh, c in refs:
+            v = self.wb[sh][c].value
+            out[(sh, c)] = evaluate_formula(self.wb, sh, c, v) if isinstance(v, str) and v.startswith("=") else v
         return out
+
+
+def _first_line(exc) -> str:
+    text = str(exc)
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
+    """Evaluate the formula ``text`` of ``sheet!cell`` with the ``formulas`` package.
+
+    Each formula is compiled on its own and its references (cells, ranges, defined names, other
+    sheets) are resolved from the workbook, recursively; a reference back to a cell on the way is
+    reported as circular.  Errors (``#DIV/0!``, a missing sheet, an unknown name) are InputErrors
+    that name the cell.
+    """
+    import formulas
+    import numpy as np
+    here = f"{sheet}!{cell}"
+    if (sheet, cell) in _stack:
+        raise InputError(f"{here}: formula {text} is circular (it refers back to itself through "
+                         f"{' -> '.join(f'{a}!{b}' for a, b in _stack)})")
+    stack = _stack + ((sheet, cell),)
+    try:
+        func = formulas.Parser().ast(text)[1].compile()
+    except Exception as exc:
+        raise InputError(f"{here}: formula {text} cannot be parsed ({_first_line(exc)})") from None
+    sheets = {n.upper(): n for n in wb.sheetnames}
+
+    def value_at(sh, ref):
+        v = wb[sh][ref].value
+        if isinstance(v, str) and v.startswith("="):
+            return evaluate_formula(wb, sh, ref, v, stack)
+        return v
+
+    def resolve(name: str):
+        dn = wb.defined_names.get(name) or next((d for k, d in wb.defined_names.items() if k.upper() == name), None)
+        if dn is not None:
+            dests = list(dn.destinations)
+            if not dests:
+                raise InputError(f"{here}: formula {text} uses the name {name}, which points nowhere")
+            sh, rng = dests[0]
+            return resolve_ref(sh.upper(), rng.replace("$", ""))
+        if "!" in name:
+            sh, rng = name.rsplit("!", 1)
+            return resolve_ref(sh.strip("'").upper(), rng)
+        return resolve_ref(sheet.upper(), name)
+
+    def resolve_ref(sh_upper, rng):
+        if sh_upper not in sheets:
+            raise InputError(f"{here}: formula {text} refers to sheet '{sh_upper}', which does not exist")
+        sh = sheets[sh_upper]
+        if ":" not in rng:
+            try:
+                return value_at(sh, rng)
+            except (ValueError, KeyError):
+                raise InputError(f"{here}: formula {text} uses '{rng}', which is neither a cell nor a defined name") from None
+        c1, r1, c2, r2 = range_boundaries(rng)
+        return np.array([[value_at(sh, f"{get_column_letter(c)}{r}") for c in range(c1, c2 + 1)]
+                         for r in range(r1, r2 + 1)], dtype=object)
+
+    args = [resolve(n) for n in func.inputs]
+    args = [formulas.functions.EMPTY if a is None else a for a in args] if hasattr(formulas.functions, "EMPTY") else args
+    try:
+        val = func(*args)
+    except InputError:
+        raise
+    except Exception as exc:
+        raise InputError(f"{here}: formula {text} could not be evaluated ({_first_line(exc)})") from None
+    if hasattr(val, "shape") or isinstance(val, (list, tuple)):
+        val = np.asarray(val, dtype=object).ravel()[0]
+    if hasattr(val, "item"):
+        val = val.item()
+    if type(val).__name__ == "XlError" or (isinstance(val, str) and val.startswith("#")):
+        raise InputError(f"{here}: formula {text} gives {val}")
+    return val
 
 
 # --------------------------------------------------------------------------------------------

@@ -80,6 +80,8 @@ class Table1D:
         xs, ys = self.x, self.columns[column]
         i = _interval(xs, 0, len(xs) - 1, x)
         x1, x2 = xs[i], xs[i + 1]
+        if x == x2:  # a node: its value exactly (a + (b - a) * 1 need not round to b)
+            return ys[i + 1]
         return ys[i] + (ys[i + 1] - ys[i]) * (x - x1) / (x2 - x1)
 
     def inverse(self, y: float, column: str) -> float:
@@ -138,6 +140,8 @@ class Table2D:
         c1, c2 = cols[j], cols[j + 1]
         if c == c1:
             return row[j]
+        if c == c2:  # the last node of the span: exact (a + (b - a) * 1 need not round to b)
+            return row[j + 1]
         return row[j] + (row[j + 1] - row[j]) * (c - c1) / (c2 - c1)
 
     def __call__(self, r: float, c: float) -> float:

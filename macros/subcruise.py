@@ -71,6 +71,8 @@ class CruiseResult:
     distance_nm: float
     time_min: float
     steps: list = field(default_factory=list)   # CruisePoint at every step boundary, in run order
+    step_distance_nm: list = field(default_factory=list)  # unsigned, per step
+    step_time_min: list = field(default_factory=list)     # unsigned, per step
 
 
 def _step(aircraft, alt_ft, mach, p0: CruisePoint, dw: float, hold: bool):
@@ -108,6 +110,7 @@ def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb
         sign, target, kind = (1.0 if time_min >= 0 else -1.0), abs(time_min), "t"
     p = point(aircraft, alt_ft, mach, w1_lb)
     steps, dist, tim, burnt = [p], 0.0, 0.0, 0.0
+    sd, st = [], []
     for _ in range(MAX_STEPS):
         done = {"w": burnt, "d": dist, "t": tim}[kind]
         remaining = target - done
@@ -127,6 +130,8 @@ def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb
             p1, dd, dt = _step(aircraft, alt_ft, mach, p, sign * dw, hold)
             dist, tim, burnt = dist + dd, tim + dt, burnt + dw
             steps.append(p1)
+            sd.append(dd)
+            st.append(dt)
             p = p1
             if kind == "d":
                 dist = target
@@ -135,7 +140,10 @@ def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb
             break
         dist, tim, burnt = dist + dd, tim + dt, burnt + dw
         steps.append(p1)
+        sd.append(dd)
+        st.append(dt)
         p = p1
     else:
         raise ValueError(f"subcruise: more than {MAX_STEPS} steps; increase the step size")
-    return CruiseResult(w1_lb, p.weight_lb, sign * burnt, sign * dist, sign * tim, steps)
+    w2 = w2_lb if kind == "w" else p.weight_lb
+    return CruiseResult(w1_lb, w2, sign * burnt, sign * dist, sign * tim, steps, sd, st)

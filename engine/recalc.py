@@ -1,0 +1,100 @@
+"""``tripfuel recalc BOOK``: the headless recalculation that writes the results into the cells.
+
+Read the workbook (formula inputs evaluated), solve the input type of the INPUT column, run the
+check macro, and write the OUTPUT cells, the named outputs, the segment table and every macro's
+step log.  On an input or flight error the message goes into ``status_out``, stale outputs are
+cleared, and the exit code is non-zero.  Input cells are never written; the file is replaced
+atomically; a file open in LibreOffice is left alone unless ``force``.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from engine import book as bookio
+from engine import layout, model, report, run
+from engine.errors import InputError, TripfuelError
+
+STATUS_OK = "OK"
+
+
+def outputs_of(r: run.Run, seconds: float) -> dict:
+    """Named output cell -> value."""
+    res, chk = r.result, r.check
+    warn = "; ".join(r.warnings) if r.warnings else "none"
+    v = {"fuel_out": round(res.fuel_on_board_lb, 1), "payload_out": round(res.payload_lb, 1),
+         "brw_out": round(res.brake_release_weight_lb, 1), "range_out": round(res.range_nm, 2),
+         "contingency_out": round(res.contingency_pct, 4), "trip_fuel_out": round(res.trip_fuel_lb, 1),
+         "trip_time_out": round(res.trip_time_min, 2), "block_fuel_out": round(res.block_fuel_lb, 1),
+         "reserve_fuel_out": round(res.reserve_fuel_lb, 1), "iterations_out": res.iterations,
+         "converged_out": "yes" if res.converged else "no", "runtime_out": round(seconds, 3),
+         "warnings_out": warn,
+         "status_out": f"{STATUS_OK}: {res.input_type.replace('_', ' + ')} solved in {res.iterations} iterations"
+                       + (f"; {len(r.warnings)} warning(s), see below" if r.warnings else "")}
+    if chk is not None:
+        v.update({"fuel_check": round(res.fuel_on_board_lb, 1), "payload_check": round(res.payload_lb, 1),
+                  "brw_check": round(res.brake_release_weight_lb, 1), "range_check": round(chk.range_nm, 2),
+                  "contingency_check": round(chk.contingency_pct, 4),
+                  "range_check_diff": round(chk.range_diff_nm, 3),
+                  "contingency_check_diff": round(chk.contingency_diff_pct, 4)})
+    return v
+
+
+def cleared(message: str, seconds: float) -> dict:
+    """Every output cleared, the message in status_out."""
+    v = {f.name: None for f in layout.OUTPUT_FIELDS}
+    v["status_out"] = f"ERROR: {message}"
+    v["runtime_out"] = round(seconds, 3)
+    return v
+
+
+def recalc(path: Path, out: Path | None = None, force: bool = False, quiet: bool = False) -> int:
+    """Recalculate ``path`` into ``out`` (default: in place); returns the exit code."""
+    t0 = time.perf_counter()
+    path = Path(path)
+    target = Path(out) if out else path
+    for p in {path, target}:
+        if bookio.lock_file(p).exists() and not force:
+            raise InputError(f"{p}: the file is open in LibreOffice ({bookio.lock_file(p).name} exists); close it "
+                             f"first, or use --force; nothing was written")
+    try:
+        m = model.load(path)
+        r = run.solve(m.aircraft, m.inputs, m.refs)
+    except TripfuelError as exc:
+        if isinstance(exc, InputError) and not _readable(path):
+            raise
+        seconds = time.perf_counter() - t0
+        failed = {mc: [[f"(the last run failed: {exc})"]] for mc in layout.MACRO_SHEETS}
+        bookio.write_results(path, cleared(str(exc), seconds), failed, out=target, force=force)
+        raise
+    seconds = time.perf_counter() - t0
+    values = outputs_of(r, seconds)
+    logs = report.step_logs(m.aircraft, m.inputs, r)
+    bookio.write_results(path, values, logs, out=target, force=force)
+    if not quiet:
+        extra = _result_formulas(target)
+        total = time.perf_counter() - t0
+        print(report.summary(m.inputs, r, extra))
+        print(f"  wrote {target} (total {total:.2f} s; formula inputs: "
+              f"{', '.join(f'{m.refs[k]} {v}' for k, v in m.formulas.items()) or 'none'})")
+    return 0
+
+
+def _readable(path: Path) -> bool:
+    try:
+        bookio.Book(path)
+        return True
+    except InputError:
+        return False
+
+
+def _result_formulas(path: Path) -> dict:
+    """The results block's formulas of the outputs, evaluated by ``formulas`` (label -> text)."""
+    b = bookio.Book(path)
+    refs = [(layout.INPUT_SHEET, cell) for cell, *_ in layout.RESULT_FORMULAS]
+    vals = b.formula_values(refs)
+    out = {}
+    for (cell, label, unit, _f) in layout.RESULT_FORMULAS:
+        v = vals.get((layout.INPUT_SHEET, cell))
+        out[f"{label} ({unit})"] = f"{v:12.2f}" if isinstance(v, (int, float)) else f"{'-':>12s}"
+    return out

@@ -1,0 +1,149 @@
+"""What a run shows: the console summary and the step logs of the macro sheets (ch. 3, 4)."""
+from __future__ import annotations
+
+from engine import layout
+from macros import subfuel, subnewton, subidlefnd
+from macros.subclides import ClimbResult
+from macros.subcruise import CruiseResult
+
+CLIMB_HEADER = ["altitude (ft)", "regime", "CAS (kt)", "Mach", "TAS (kt)", "W/δ (lb)", "CL", "CD", "D/δ (lb)",
+                "F_N/δ (lb/eng)", "CFF (lb/hr/eng)", "fuel flow (lb/hr)", "f_acc", "ROC (ft/min)",
+                "step time (min)", "step distance (nm)", "step fuel (lb)", "weight (lb)"]
+CRUISE_HEADER = ["weight (lb)", "Mach", "TAS (kt)", "W/δ (lb)", "CL", "CD", "F_N/δ (lb/eng)", "CFF (lb/hr/eng)",
+                 "fuel flow (lb/hr)", "SAR (nm/lb)", "step distance (nm)", "step time (min)", "distance (nm)",
+                 "time (min)"]
+SEGMENT_HEADER = ["segment", "fuel (lb)", "time (min)", "distance (nm)", "start weight (lb)", "end weight (lb)"]
+
+
+def _r(x, nd=6):
+    return None if x is None else (round(x, nd) if isinstance(x, float) else x)
+
+
+def segment_rows(segments) -> list[list]:
+    rows = [SEGMENT_HEADER]
+    for s in segments:
+        rows.append([s.name, _r(s.fuel_lb, 1), _r(s.time_min, 2), _r(s.distance_nm, 1), _r(s.w_start_lb, 1),
+                     _r(s.w_end_lb, 1)])
+    return rows
+
+
+def _climb_block(name: str, r: ClimbResult) -> list[list]:
+    rows = [[f"{name}: {r.steps[0].start.alt_ft:.0f} ft -> {r.steps[-1].end.alt_ft:.0f} ft, "
+             f"weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, time {r.time_min:.3f} min, distance {r.distance_nm:.2f} nm, "
+             f"fuel {r.fuel_lb:.1f} lb"], CLIMB_HEADER]
+
+    def line(p, st=None):
+        return [_r(p.alt_ft, 1), p.regime, _r(p.cas_kt, 2), _r(p.mach, 4), _r(p.tas_kt, 2), _r(p.w_delta_lb, 0),
+                _r(p.cl, 4), _r(p.cd, 5), _r(p.drag_delta_lb, 0), _r(p.fn_delta_lb, 1), _r(p.cff_lb_hr, 1),
+                _r(p.fuel_flow_lb_hr, 1), _r(p.facc, 4), _r(p.roc_ft_min, 1),
+                None if st is None else _r(st.time_min, 4), None if st is None else _r(st.distance_nm, 3),
+                None if st is None else _r(st.fuel_lb, 2), _r(p.weight_lb, 1)]
+    rows.append(line(r.steps[0].start))
+    for st in r.steps:
+        rows.append(line(st.end, st))
+    return rows + [[]]
+
+
+def _cruise_block(name: str, r: CruiseResult) -> list[list]:
+    rows = [[f"{name}: weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, distance {r.distance_nm:.2f} nm, "
+             f"time {r.time_min:.2f} min, fuel {r.fuel_lb:.1f} lb"], CRUISE_HEADER]
+    d = t = 0.0
+    for k, p in enumerate(r.steps):
+        sd = r.step_distance_nm[k - 1] if k else None
+        stt = r.step_time_min[k - 1] if k else None
+        if k:
+            d, t = d + sd, t + stt
+        rows.append([_r(p.weight_lb, 1), _r(p.mach, 4), _r(p.tas_kt, 2), _r(p.w_delta_lb, 0), _r(p.cl, 4),
+                     _r(p.cd, 5), _r(p.fn_delta_lb, 1), _r(p.cff_lb_hr, 1), _r(p.fuel_flow_lb_hr, 1),
+                     _r(p.sar_nm_lb, 6), _r(sd, 3), _r(stt, 3), _r(d, 3), _r(t, 3)])
+    return rows + [[]]
+
+
+def step_logs(aircraft, inputs: dict, run) -> dict:
+    """Rows for every macro sheet's step log (first row of each block is its title)."""
+    res, chk = run.result, run.check
+    logs = {m: [] for m in layout.MACRO_SHEETS}
+    logs["main"] = [[f"input type: {res.input_type}; iterations: {res.iterations}; run time {run.seconds:.3f} s"]] \
+        + segment_rows(res.segments)
+    first_cruise = None
+    for s in res.segments:
+        if isinstance(s.detail, ClimbResult):
+            logs["subclides"] += _climb_block(s.name, s.detail)
+        elif isinstance(s.detail, CruiseResult):
+            logs["subcruise"] += _cruise_block(s.name, s.detail)
+            if first_cruise is None and s.name == "cruise":
+                first_cruise = s.detail.steps[0]
+        elif s.detail is not None and hasattr(s.detail, "fuel_lb"):
+            logs["subtakeoff"].append([s.name, "fuel (lb)", _r(s.fuel_lb, 2), "time (min)", _r(s.time_min, 3),
+                                       "weights (lb)", _r(s.w_start_lb, 1), _r(s.w_end_lb, 1)])
+    if first_cruise is not None:
+        alt, p = inputs["cruise_alt_ft"], first_cruise
+        det = subfuel.cff_detail(aircraft, alt, p.mach, p.fn_delta_lb)
+        logs["subfuel"] = [[f"the first cruise step: altitude {alt:g} ft, Mach {p.mach:g}, "
+                            f"F_N/δ {p.fn_delta_lb:.1f} lb/engine"],
+                           ["table", "altitude (ft)", "CFF at Mach, F_N/δ (lb/hr/eng)"]]
+        logs["subfuel"] += [[k, a, _r(v, 3)] for k, a, v in zip(det["keys"], det["alts_ft"], det["values"])]
+        logs["subfuel"].append(["result", alt, _r(det["cff_lb_hr"], 3)])
+        if len(det["alts_ft"]) > 1:
+            coef = subnewton.divided_differences(det["alts_ft"], det["values"])
+            logs["subnewton"] = [["Newton divided differences through the four tables (C.9)"],
+                                 ["altitude (ft)", "CFF (lb/hr/eng)", "coefficient"]]
+            logs["subnewton"] += [[a, _r(v, 3), c] for a, v, c in zip(det["alts_ft"], det["values"], coef)]
+            logs["subnewton"].append(["at altitude", alt, _r(det["cff_lb_hr"], 6)])
+        else:
+            logs["subnewton"] = [[f"{alt:g} ft is a table altitude ({det['keys'][0]}): no interpolation across altitude"]]
+        logs["subcd"] = [["step", "Mach", "CL", "CD (polar)", "drag factor", "CD used"],
+                         ["first cruise step", _r(p.mach, 4), _r(p.cl, 5), _r(aircraft.polar(p.mach, p.cl), 6),
+                          aircraft.drag_factor, _r(p.cd, 6)]]
+    climb = next((s.detail for s in res.segments if s.name == "climb"), None)
+    if climb is not None:
+        top = climb.steps[-1].end
+        logs["subidlefnd"] = [["point", "altitude (ft)", "Mach", "max. climb F_N/δ (A.9)", "idle F_N/δ (A.10)",
+                               "idle CFF (A.11)", f"idle fuel flow per engine ({aircraft.idle_ff_reading})"],
+                              ["top of climb", _r(top.alt_ft, 1), _r(top.mach, 4),
+                               _r(subidlefnd.max_climb_fn_delta_lb(aircraft, top.alt_ft, top.mach), 2),
+                               _r(subidlefnd.idle_fn_delta_lb(aircraft, top.alt_ft, top.mach), 2),
+                               _r(subidlefnd.idle_cff_lb_hr(aircraft, top.alt_ft, top.mach), 2),
+                               _r(subidlefnd.idle_fuel_flow_lb_hr(aircraft, top.alt_ft, top.mach), 2)]]
+    if chk is not None:
+        logs["check"] = [["flown forward once from brake release weight "
+                          f"{res.brake_release_weight_lb:.1f} lb"],
+                         ["quantity", "check", "solve", "check - solve"],
+                         ["range (nm)", _r(chk.range_nm, 2), _r(res.range_nm, 2), _r(chk.range_diff_nm, 3)],
+                         ["trip fuel (lb)", _r(chk.trip_fuel_lb, 1), _r(res.trip_fuel_lb, 1),
+                          _r(chk.trip_fuel_diff_lb, 2)],
+                         ["contingency (%)", _r(chk.contingency_pct, 4), _r(res.contingency_pct, 4),
+                          _r(chk.contingency_diff_pct, 4)], []] + segment_rows(chk.segments)
+    for m in logs:
+        if not logs[m]:
+            logs[m] = [["(this macro was not used in the last run)"]]
+    return logs
+
+
+def summary(inputs: dict, run, extra: dict | None = None) -> str:
+    """The console summary: inputs, outputs and segments with units, and the run time."""
+    r, c = run.result, run.check
+    lines = [f"tripfuel: {r.input_type.replace('_', ' + ')} -> solved in {r.iterations} iterations, "
+             f"{run.seconds * 1000:.0f} ms"]
+    lines.append(f"  cruise {inputs['cruise_alt_ft']:g} ft at Mach {inputs['cruise_mach']:g}; diversion "
+                 f"{inputs['div_range_nm']:g} nm at {inputs['div_alt_ft']:g} ft, Mach {inputs['div_mach']:g}")
+    lines.append(f"  {'':24s}{'OUTPUT':>12s}{'CHECK':>12s}")
+    rows = [("fuel on board (lb)", r.fuel_on_board_lb, None), ("payload (lb)", r.payload_lb, None),
+            ("brake release w. (lb)", r.brake_release_weight_lb, None),
+            ("range (nm)", r.range_nm, c.range_nm if c else None),
+            ("contingency fuel (%)", r.contingency_pct, c.contingency_pct if c else None),
+            ("trip fuel (lb)", r.trip_fuel_lb, c.trip_fuel_lb if c else None),
+            ("trip time (min)", r.trip_time_min, c.trip_time_min if c else None),
+            ("block fuel (lb)", r.block_fuel_lb, None), ("reserve fuel (lb)", r.reserve_fuel_lb, None)]
+    for label, v, cv in rows:
+        fmt = "{:12.2f}" if "%" in label or "min" in label else "{:12.1f}"
+        lines.append(f"  {label:24s}{fmt.format(v)}" + (fmt.format(cv) if cv is not None else ""))
+    for label, v in (extra or {}).items():
+        lines.append(f"  {label:24s}{v}")
+    lines.append(f"  {'segment':34s}{'fuel lb':>9s}{'time min':>10s}{'dist nm':>9s}{'W start lb':>12s}{'W end lb':>11s}")
+    for s in r.segments:
+        lines.append(f"  {s.name:34s}{s.fuel_lb:9.1f}{s.time_min:10.2f}{s.distance_nm:9.1f}{s.w_start_lb:12.1f}"
+                     f"{s.w_end_lb:11.1f}")
+    for w in run.warnings:
+        lines.append(f"  warning: {w}")
+    return "\n".join(lines)
