@@ -28,6 +28,8 @@ class Aircraft:
     n_engines: int = 2
     drag_factor: float = 1.0
     idle_ff_reading: str = "plain"
+    speed_change: str = "instant"     # speed changes at 10000 ft / top of climb & descent (subclides)
+    cff_alt_method: str = "newton4"   # subfuel across altitude: Newton 4-point (thesis) or linear
 
     @property
     def cff_alts_ft(self) -> tuple:

@@ -117,7 +117,7 @@ def _input_sheet(book: BookSpec) -> None:
               + (f"; one of: {', '.join(f.choices)}" if f.choices else ""))
         s.put("D" + row, f.unit, "unit")
         s.put("E" + row, f.source, "note")
-    s.put("A50", "Inputs are blue on yellow; outputs green; check values grey; formulas purple. "
+    s.put("A52", "Inputs are blue on yellow; outputs green; check values grey; formulas purple. "
                  "Each input cell has a defined name (see its comment).", "note")
     s.widths.update({"A": 22, "B": 11, "C": 11, "D": 11, "E": 11, "F": 13, "G": 24, "H": 10, "I": 11, "J": 11})
 
@@ -217,6 +217,20 @@ def _bilinear(w: _Work, title: str, r: str, c: str, specs: list) -> str:
             offset += x["n_c"]
         return expr
 
+    def given(j: str, i: str, p: str) -> str:
+        # 1 if the grid cell (i, j) holds a number.  Not ISNUMBER(IF(..., INDEX(...), ...)): an IF
+        # around the reference turns a blank into 0 in the `formulas` package (a blank corner of
+        # A.16 then read as CD 0); each block's INDEX is tested on its own instead.
+        if len(g) == 1:
+            return f"=ISNUMBER({p})*1"
+        terms, offset = [], 0
+        for x in g:
+            n = x["n_c"]
+            terms.append(f"AND({j}>{offset},{j}<={offset + n})*ISNUMBER(INDEX({x['grid']},{i},"
+                         f"MAX(1,MIN({n},{j}-{offset}))))")
+            offset += n
+        return "=" + "+".join(terms)
+
     first_col = f"INDEX({g[0]['cols']},1,1)"
     last_col = f"INDEX({g[-1]['cols']},1,{g[-1]['n_c']})"
     inr = w.cell("row in range (1/0)", f"=AND({r}>=INDEX({rows},1,1),{r}<=INDEX({rows},{n_r},1))*1")
@@ -238,7 +252,7 @@ def _bilinear(w: _Work, title: str, r: str, c: str, specs: list) -> str:
     for name, ii, jj in (("v11", i, j), ("v12", i, j + "+1"), ("v21", i + "+1", j), ("v22", i + "+1", j + "+1")):
         p = pick(jj, "grid", ii)
         corners[name] = (w.cell(f"corner {name}", f"=IF(ISNUMBER({p}),{p},0)"),
-                         w.cell(f"{name} given (1/0)", f"=ISNUMBER({p})*1"))
+                         w.cell(f"{name} given (1/0)", given(jj, ii, p)))
     (v11, g11), (v12, g12), (v21, g21), (v22, g22) = (corners[k] for k in ("v11", "v12", "v21", "v22"))
     ok = w.cell("needed corners given (1/0)",
                 f"=AND(OR({t}=1,{u}=1,{g11}=1),OR({t}=1,{u}=0,{g12}=1),"

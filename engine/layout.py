@@ -165,6 +165,13 @@ ASSUMPTION_FIELDS = (
        source="none: default (payload 50000 lb ≈ 200 passengers × 225 lb + 5000 lb)"),
     _f("max_iterations", "C48", "iteration cap of every solver", "-", 50, positive=True, integer=True, hi=10000,
        source="none: default"),
+    _f("cff_alt_method", "C49", "corrected fuel flow across altitude (A.3 lost)", "", "newton4", kind="choice",
+       choices=("newton4", "linear"),
+       source="thesis ch. 3.3.2: Newton 4-point (newton4); linear between the two bracketing tables for comparison"),
+    _f("speed_change", "C50", "speed changes at 10000 ft and at top of climb/descent", "", "instant",
+       kind="choice", choices=("instant", "level"),
+       source="none: the thesis gives no allowance (instant); level = level acceleration/deceleration at "
+              "climb or idle thrust"),
 )
 
 INPUT_FIELDS = MISSION_FIELDS + WEIGHT_FIELDS + UNKNOWN_FIELDS + ASSUMPTION_FIELDS

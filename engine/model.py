@@ -102,7 +102,8 @@ def aircraft_from(tables: dict, inputs: dict) -> Aircraft:
     alt_of = {t.key: t.alt_ft for t in layout.TABLES if t.kind == "cff"}
     return Aircraft.from_tables(tables, alt_of, wing_area_ft2=inputs["wing_area_ft2"],
                                 n_engines=inputs["n_engines"], drag_factor=inputs["drag_factor"],
-                                idle_ff_reading=inputs["idle_ff_reading"])
+                                idle_ff_reading=inputs["idle_ff_reading"],
+                                cff_alt_method=inputs["cff_alt_method"], speed_change=inputs["speed_change"])
 
 
 def load(path: Path | str | None = None, overrides: dict | None = None) -> Model:

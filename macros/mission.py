@@ -118,8 +118,10 @@ class Context:
             raise FlightError(f"{what}: {exc}") from None
 
     def clides(self, what, kind, sched, w, h1, h2, step):
+        """subclides for a leg; the top Mach (for level speed changes) is the leg's cruise Mach."""
+        top = self.inp["cruise_mach"] if sched in (self.climb, self.descent) else self.inp["div_mach"]
         return self._leg(what, subclides.subclides, self.ac, kind, sched, w, h1, h2, step,
-                         self.inp["min_roc_ft_min"] if kind == "climb" else 0.0)
+                         self.inp["min_roc_ft_min"] if kind == "climb" else 0.0, top)
 
     def cruise(self, what, alt, mach, step, w, **kw):
         return self._leg(what, subcruise, self.ac, alt, mach, step, w, **kw)

@@ -14,6 +14,10 @@
   mean TAS (still-air distance; cos γ ≈ 1).
 * Backwards (the weight known at the later point of the flight): the results are negative except
   the weights (ch. 3.2.2).
+* Speed changes (Assumptions input ``speed_change``): ``instant`` (default: the thesis gives no
+  allowance) or ``level``: a level acceleration (climb thrust) or deceleration (idle) at 10000 ft,
+  and at the top altitude to or from ``top_mach`` (the cruise Mach), with
+  dt = W/g · dV / (T - D) averaged over the change (energy equation 2.5-1 with γ = 0).
 """
 from __future__ import annotations
 
@@ -28,6 +32,8 @@ from macros import subcd, subfuel, subidlefnd
 
 SPEED_CHANGE_ALT_FT = 10000.0   # CAS1 below, CAS2 above (ch. 2.5.4)
 ITERATIONS = 2                  # the first method's two iterations for the end weight (ch. 3.2.2)
+G_FT_S2 = 32.174                # standard gravity (ft/s²)
+KT_TO_FT_S = 6076.115486 / 3600.0
 
 
 @dataclass(frozen=True)
@@ -152,8 +158,27 @@ def _step_time_min(h_a: float, h_b: float, vv_a: float, vv_b: float) -> float:
     return math.log(vv_b / vv_a) / m
 
 
+def _level_change(aircraft, kind, alt_ft, a: tuple, b: tuple, w_lb: float, time_sign: float) -> ClimbStep:
+    """Level speed change at ``alt_ft`` from speed ``a`` to ``b`` (regime, Mach) in time order:
+    t = W/g · (V_b - V_a) · mean(1/(T - D)) (eq. 2.5-1 with γ = 0); fuel from the mean fuel flow."""
+    pa = point(aircraft, kind, alt_ft, a[0], a[1], w_lb)
+    pb = point(aircraft, kind, alt_ft, b[0], b[1], w_lb)
+    d = isa.delta(alt_ft)
+    excess = [(aircraft.n_engines * p.fn_delta_lb - p.drag_delta_lb) * d for p in (pa, pb)]
+    dv = (pb.tas_kt - pa.tas_kt) * KT_TO_FT_S
+    if excess[0] * excess[1] <= 0 or dv * excess[0] < 0:
+        raise FlightError(f"{kind}: the level speed change at {alt_ft:.0f} ft from Mach {a[1]:.3f} to {b[1]:.3f} "
+                          f"is not possible on {'climb' if kind == 'climb' else 'idle'} thrust")
+    t_min = w_lb / G_FT_S2 * dv * (1.0 / excess[0] + 1.0 / excess[1]) / 2.0 / 60.0 * time_sign
+    fuel = (pa.fuel_flow_lb_hr + pb.fuel_flow_lb_hr) / 2.0 * t_min / 60.0
+    dist = (pa.tas_kt + pb.tas_kt) / 2.0 * t_min / 60.0
+    if time_sign < 0:
+        pa, pb = pb, pa
+    return ClimbStep(pa, pb, t_min, dist, fuel)
+
+
 def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: float, h2_ft: float,
-              step_ft: float, min_roc_ft_min: float = 0.0) -> ClimbResult:
+              step_ft: float, min_roc_ft_min: float = 0.0, top_mach: float | None = None) -> ClimbResult:
     """Climb (``kind='climb'``) or descent (``'descent'``) from ``h1_ft`` to ``h2_ft`` (ft), the
     weight ``w1_lb`` (lb) known at ``h1_ft``; step ``step_ft`` (ft).  Ch. 2.5.5 first method, 3.2.2.
 
@@ -168,12 +193,30 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
     lo, hi = min(h1_ft, h2_ft), max(h1_ft, h2_ft)
     nodes = _nodes(h1_ft, h2_ft, step_ft, [SPEED_CHANGE_ALT_FT] + schedule.crossovers(lo, hi))
     time_sign = 1.0 if forward else -1.0
+    level = getattr(aircraft, "speed_change", "instant") == "level"
     w = w1_lb
     steps, t_sum, d_sum = [], 0.0, 0.0
+
+    def change(alt, a, b):
+        nonlocal w, t_sum, d_sum
+        if abs(a[1] - b[1]) > 1e-9:
+            st = _level_change(aircraft, kind, alt, a, b, w, time_sign)
+            steps.append(st)
+            t_sum, d_sum, w = t_sum + st.time_min, d_sum + st.distance_nm, w - st.fuel_lb
+
+    top = ("mach", top_mach) if (level and top_mach is not None) else None
+    prev = None
     for h_a, h_b in zip(nodes, nodes[1:]):
         below = (h_a + h_b) / 2.0 < SPEED_CHANGE_ALT_FT
         reg_a, m_a = schedule.speed(h_a, below)
         reg_b, m_b = schedule.speed(h_b, below)
+        # Each step lies in one regime: at a CAS/Mach crossover node the Mach is continuous but the
+        # acceleration factor is not, so both ends use the step's own regime (taken at its midpoint).
+        reg_a = reg_b = schedule.speed((h_a + h_b) / 2.0, below)[0]
+        if level and prev is not None:
+            change(h_a, prev if forward else (reg_a, m_a), (reg_a, m_a) if forward else prev)
+        if top is not None and not steps and h_a == hi:
+            change(h_a, (reg_a, m_a) if kind == "climb" else top, top if kind == "climb" else (reg_a, m_a))
         pa = point(aircraft, kind, h_a, reg_a, m_a, w)
         _check_roc(kind, pa, min_roc_ft_min)
         w_b = w
@@ -187,6 +230,9 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
         dist = (pa.tas_kt + pb.tas_kt) / 2.0 * t / 60.0
         steps.append(ClimbStep(pa, pb, t, dist, fuel))
         t_sum, d_sum, w = t_sum + t, d_sum + dist, w_b
+        prev = (reg_b, m_b)
+    if top is not None and nodes[-1] == hi:
+        change(hi, prev if kind == "climb" else top, top if kind == "climb" else prev)
     if time_sign * t_sum < 0:
         raise FlightError(f"{kind} from {h1_ft:g} ft to {h2_ft:g} ft: negative time; check the schedule")
     return ClimbResult(w1_lb, w, w1_lb - w, t_sum, d_sum, steps)

@@ -18,7 +18,9 @@ altitude band (ft)     tables used
 =====================  =================================
 
 A user who fills in A.3 (10000 ft) gets it used automatically.  At a table's own altitude the
-table's value is returned as it is (no altitude interpolation).  Outside 0 ft - the highest table
+table's value is returned as it is (no altitude interpolation).  For comparison only, the
+Assumptions input ``cff_alt_method = linear`` interpolates linearly between the two bracketing
+tables instead (docs/ASSUMPTIONS.md measures the difference).  Outside 0 ft - the highest table
 the look-up is an error: a cubic must not extrapolate.
 """
 from __future__ import annotations
@@ -51,7 +53,11 @@ def cff_detail(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> dict
         if a == alt_ft:
             v = t(mach, fn_delta_lb)
             return {"alts_ft": (a,), "keys": (t.key,), "values": (v,), "cff_lb_hr": v}
-    idx = stencil(alts, alt_ft)
+    if aircraft.cff_alt_method == "linear":
+        k = min(max(bisect_right(alts, alt_ft) - 1, 0), len(alts) - 2)
+        idx = (k, k + 1)
+    else:
+        idx = stencil(alts, alt_ft)
     xs = tuple(tables[i][0] for i in idx)
     ys = tuple(tables[i][1](mach, fn_delta_lb) for i in idx)
     return {"alts_ft": xs, "keys": tuple(tables[i][1].key for i in idx), "values": ys,
