@@ -138,7 +138,6 @@ def test_subcd_outside(xl, keys):
 # --------------------------------------------------------------------------------------------
 def test_subidlefnd_calculator(xl, keys, ac):
     run = _compile(xl, keys, "subidlefnd")
-    t = ac.climb_thrust
     rng = random.Random(2001)
 
     tabs = (ac.climb_thrust, ac.idle_thrust, ac.idle_cff)
