@@ -13,6 +13,7 @@ from pathlib import Path
 
 from engine import book as bookio
 from engine import layout, model, report, run
+from engine.diagnostics import collecting
 from engine.errors import InputError, TripfuelError
 
 STATUS_OK = "OK"
@@ -69,7 +70,8 @@ def recalc(path: Path, out: Path | None = None, force: bool = False, quiet: bool
         raise
     seconds = time.perf_counter() - t0
     values = outputs_of(r, seconds)
-    logs = report.step_logs(m.aircraft, m.inputs, r)
+    with collecting():  # the logs repeat look-ups of the solve, whose warnings are already reported
+        logs = report.step_logs(m.aircraft, m.inputs, r)
     bookio.write_results(path, values, logs, out=target, force=force)
     if not quiet:
         extra = _result_formulas(target)

@@ -59,6 +59,23 @@ def _cruise_block(name: str, r: CruiseResult) -> list[list]:
     return rows + [[]]
 
 
+def _fuel_blocks(aircraft, what: str, alt: float, mach: float, fn: float):
+    """subfuel and subnewton log blocks for one corrected fuel flow look-up."""
+    det = subfuel.cff_detail(aircraft, alt, mach, fn)
+    fuel = [[f"{what}: altitude {alt:.0f} ft, Mach {mach:.4f}, F_N/δ {fn:.1f} lb/engine"],
+            ["table", "altitude (ft)", "CFF at Mach, F_N/δ (lb/hr/eng)"]]
+    fuel += [[k, a, _r(v, 3)] for k, a, v in zip(det["keys"], det["alts_ft"], det["values"])]
+    fuel.append(["result", _r(alt, 1), _r(det["cff_lb_hr"], 3)])
+    if len(det["alts_ft"]) == 1:
+        return fuel, [[f"{what}: {alt:g} ft is a table altitude ({det['keys'][0]}): no interpolation across altitude"]]
+    coef = subnewton.divided_differences(det["alts_ft"], det["values"])
+    newton = [[f"{what}: Newton divided differences through the tables (C.9)"],
+              ["altitude (ft)", "CFF (lb/hr/eng)", "coefficient"]]
+    newton += [[a, _r(v, 3), c] for a, v, c in zip(det["alts_ft"], det["values"], coef)]
+    newton.append(["at altitude", _r(alt, 1), _r(det["cff_lb_hr"], 6)])
+    return fuel, newton
+
+
 def step_logs(aircraft, inputs: dict, run) -> dict:
     """Rows for every macro sheet's step log (first row of each block is its title)."""
     res, chk = run.result, run.check
@@ -76,26 +93,19 @@ def step_logs(aircraft, inputs: dict, run) -> dict:
         elif s.detail is not None and hasattr(s.detail, "fuel_lb"):
             logs["subtakeoff"].append([s.name, "fuel (lb)", _r(s.fuel_lb, 2), "time (min)", _r(s.time_min, 3),
                                        "weights (lb)", _r(s.w_start_lb, 1), _r(s.w_end_lb, 1)])
+    climb = next((s.detail for s in res.segments if s.name == "climb"), None)
+    if climb is not None:
+        mid = min(climb.steps, key=lambda st: abs(st.start.alt_ft - 20000.0)).start
+        logs["subfuel"], logs["subnewton"] = _fuel_blocks(aircraft, "climb step nearest 20000 ft", mid.alt_ft,
+                                                          mid.mach, mid.fn_delta_lb)
     if first_cruise is not None:
         alt, p = inputs["cruise_alt_ft"], first_cruise
-        det = subfuel.cff_detail(aircraft, alt, p.mach, p.fn_delta_lb)
-        logs["subfuel"] = [[f"the first cruise step: altitude {alt:g} ft, Mach {p.mach:g}, "
-                            f"F_N/δ {p.fn_delta_lb:.1f} lb/engine"],
-                           ["table", "altitude (ft)", "CFF at Mach, F_N/δ (lb/hr/eng)"]]
-        logs["subfuel"] += [[k, a, _r(v, 3)] for k, a, v in zip(det["keys"], det["alts_ft"], det["values"])]
-        logs["subfuel"].append(["result", alt, _r(det["cff_lb_hr"], 3)])
-        if len(det["alts_ft"]) > 1:
-            coef = subnewton.divided_differences(det["alts_ft"], det["values"])
-            logs["subnewton"] = [["Newton divided differences through the four tables (C.9)"],
-                                 ["altitude (ft)", "CFF (lb/hr/eng)", "coefficient"]]
-            logs["subnewton"] += [[a, _r(v, 3), c] for a, v, c in zip(det["alts_ft"], det["values"], coef)]
-            logs["subnewton"].append(["at altitude", alt, _r(det["cff_lb_hr"], 6)])
-        else:
-            logs["subnewton"] = [[f"{alt:g} ft is a table altitude ({det['keys'][0]}): no interpolation across altitude"]]
+        f2, n2 = _fuel_blocks(aircraft, "first cruise step", alt, p.mach, p.fn_delta_lb)
+        logs["subfuel"] += [[]] + f2
+        logs["subnewton"] += [[]] + n2
         logs["subcd"] = [["step", "Mach", "CL", "CD (polar)", "drag factor", "CD used"],
                          ["first cruise step", _r(p.mach, 4), _r(p.cl, 5), _r(aircraft.polar(p.mach, p.cl), 6),
                           aircraft.drag_factor, _r(p.cd, 6)]]
-    climb = next((s.detail for s in res.segments if s.name == "climb"), None)
     if climb is not None:
         top = climb.steps[-1].end
         logs["subidlefnd"] = [["point", "altitude (ft)", "Mach", "max. climb F_N/δ (A.9)", "idle F_N/δ (A.10)",

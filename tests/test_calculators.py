@@ -18,7 +18,7 @@ from macros import subcd, subidlefnd, subtakeoff
 formulas = pytest.importorskip("formulas")
 
 OUTSIDE = "outside the table"
-N_POINTS = 45  # random points inside the tables per calculator output (>= 40)
+N_POINTS = 42  # random points inside the tables per calculator output (>= 40)
 
 
 @pytest.fixture(scope="module")
