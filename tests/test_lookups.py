@@ -12,7 +12,6 @@ import math
 import random
 import shutil
 import subprocess
-import warnings
 from pathlib import Path
 
 import pytest

@@ -110,11 +110,22 @@ def test_two_builds_are_identical(fresh_builds):
     assert names_of(a) == names_of(b)
 
 
+def _engine_written(sheet: str, ref: str) -> bool:
+    """Cells that `tripfuel recalc` writes (outputs, step logs): a `make run` may have filled them."""
+    from openpyxl.utils.cell import coordinate_from_string
+    if any(f.sheet == sheet and f.cell == ref for f in layout.OUTPUT_FIELDS):
+        return True
+    return sheet in layout.MACRO_SHEETS and coordinate_from_string(ref)[1] >= layout.LOG_ROW
+
+
 def test_committed_workbook_equals_fresh_build(fresh_builds, committed):
+    """Every cell but the engine's outputs and step logs (which `make run` writes) equals a fresh build."""
     fresh = openpyxl.load_workbook(fresh_builds[0], data_only=False)
-    assert committed.sheetnames == fresh.sheetnames
+    assert committed.sheetnames[:len(fresh.sheetnames)] == fresh.sheetnames
     cc, cf = cells_of(committed), cells_of(fresh)
     for sheet in fresh.sheetnames:
+        cc[sheet] = {k: v for k, v in cc[sheet].items() if not _engine_written(sheet, k)}
+        cf[sheet] = {k: v for k, v in cf[sheet].items() if not _engine_written(sheet, k)}
         only_c = {k: v for k, v in cc[sheet].items() if cf[sheet].get(k) != v}
         only_f = {k: v for k, v in cf[sheet].items() if cc[sheet].get(k) != v}
         assert not only_c and not only_f, (
