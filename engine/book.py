@@ -368,11 +368,12 @@ def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
             except (ValueError, KeyError):
                 raise InputError(f"{here}: formula {text} uses '{rng}', which is neither a cell nor a defined name") from None
         c1, r1, c2, r2 = range_boundaries(rng)
-        return np.array([[value_at(sh, f"{get_column_letter(c)}{r}") for c in range(c1, c2 + 1)]
-                         for r in range(r1, r2 + 1)], dtype=object)
+        blank = __import__("schedula").EMPTY
+        return np.array([[blank if (v := value_at(sh, f"{get_column_letter(c)}{r}")) is None else v
+                          for c in range(c1, c2 + 1)] for r in range(r1, r2 + 1)], dtype=object)
 
-    args = [resolve(n) for n in func.inputs]
-    args = [formulas.functions.EMPTY if a is None else a for a in args] if hasattr(formulas.functions, "EMPTY") else args
+    import schedula
+    args = [np.array([[schedula.EMPTY]], dtype=object) if a is None else a for a in map(resolve, func.inputs)]
     try:
         val = func(*args)
     except InputError:
@@ -383,6 +384,8 @@ def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
         val = np.asarray(val, dtype=object).ravel()[0]
     if hasattr(val, "item"):
         val = val.item()
+    if val is schedula.EMPTY:
+        return 0  # a reference to a blank cell shows 0, as in Excel and LibreOffice
     if type(val).__name__ == "XlError" or (isinstance(val, str) and val.startswith("#")):
         raise InputError(f"{here}: formula {text} gives {val}")
     return val
@@ -419,13 +422,16 @@ def write_results(path: Path, values: dict, logs: dict, out: Path | None = None,
         sheet, cell = book.locate(name)
         wb[sheet][cell].value = v
     for macro, rows in logs.items():
+        if any(len(r) > layout.LOG_COLS for r in rows):
+            raise ValueError(f"step log of {macro} wider than {layout.LOG_COLS} columns")
         sheet, anchor = book.locate(layout.log_name(macro))
         ws = wb[sheet]
         col_letters, r0 = coordinate_from_string(anchor)
         c0 = column_index_from_string(col_letters)
-        for row in ws.iter_rows(min_row=r0, max_row=max(ws.max_row, r0)):
+        for row in ws.iter_rows(min_row=r0, max_row=max(ws.max_row, r0), min_col=c0,
+                                max_col=c0 + layout.LOG_COLS - 1):
             for cell in row:
-                if cell.column >= c0 and not isinstance(cell, openpyxl.cell.cell.MergedCell):
+                if not isinstance(cell, openpyxl.cell.cell.MergedCell):
                     cell.value = None
         for i, row in enumerate(rows):
             for j, v in enumerate(row):

@@ -174,15 +174,20 @@ def _table_sheet(book: BookSpec, spec: layout.TableSpec) -> None:
 # Live calculators: linear interpolation from INDEX/MATCH (no OFFSET, no --, acyclic)
 # --------------------------------------------------------------------------------------------
 class _Work:
-    """Writes labelled intermediate cells in columns F (label) and G (formula) of a sheet."""
+    """Writes labelled working cells (label, formula) in layout.CALC_WORK_COLS, right of the step log."""
 
     def __init__(self, s: SheetSpec, row: int):
         self.s, self.row = s, row
+        self.lab, self.col = layout.CALC_WORK_COLS
+
+    def title(self, text: str) -> None:
+        self.s.put(f"{self.lab}{self.row}", text, "section")
+        self.row += 1
 
     def cell(self, label: str, formula: str) -> str:
-        self.s.put(f"F{self.row}", label, "work")
-        self.s.put(f"G{self.row}", formula, "work")
-        ref = f"$G${self.row}"
+        self.s.put(f"{self.lab}{self.row}", label, "work")
+        self.s.put(f"{self.col}{self.row}", formula, "work")
+        ref = f"${self.col}${self.row}"
         self.row += 1
         return ref
 
@@ -202,8 +207,7 @@ def _bilinear(w: _Work, title: str, r: str, c: str, specs: list) -> str:
     g = [_grid_refs(sp) for sp in specs]
     rows, n_r = g[0]["rows"], g[0]["n_r"]
     n_tot = sum(x["n_c"] for x in g)
-    w.s.put(f"F{w.row}", title, "section")
-    w.row += 1
+    w.title(title)
 
     def pick(j: str, kind: str, i: str | None = None) -> str:
         # value of column j (combined index) of the column axis or of the grid at row i
@@ -269,8 +273,7 @@ def _linear(w: _Work, title: str, x: str, spec: layout.TableSpec, column: int) -
     xs = f"{sh}!$A${r0 + 1}:$A${r0 + n}"
     col = layout.col_letter(1 + column)
     ys = f"{sh}!${col}${r0 + 1}:${col}${r0 + n}"
-    w.s.put(f"F{w.row}", title, "section")
-    w.row += 1
+    w.title(title)
     inr = w.cell("in range (1/0)", f"=AND({x}>=INDEX({xs},1,1),{x}<=INDEX({xs},{n},1))*1")
     i = w.cell("row index i", f"=IF({inr}=1,MAX(1,MIN(MATCH({x},{xs},1),{n - 1})),1)")
     x1 = w.cell("x1", f"=INDEX({xs},{i},1)")
@@ -303,7 +306,9 @@ def _calculator(s: SheetSpec, macro: str) -> None:
         s.put("A" + cell[1:], label, "label")
         s.put(cell, f"={ref}", "formula", comment=name)
         s.put("D" + cell[1:], unit, "unit")
-    s.widths.update({"F": 26, "G": 12})
+    lab, col = layout.CALC_WORK_COLS
+    s.widths.update({lab: 26, col: 12})
+    s.put(f"{lab}3", "working cells of the calculator (do not edit)", "note")
 
 
 PARAMETERS = {

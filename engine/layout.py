@@ -277,6 +277,7 @@ A3_FRAGMENT_COL = "AA"  # column where the surviving A.3 fragment is shown (not 
 # Macro sheets: parameter block from row 4, step log from LOG_ROW
 # --------------------------------------------------------------------------------------------
 LOG_ROW = 30  # header row of every macro sheet's step log; the log's anchor is named "<macro>_log"
+LOG_COLS = 20  # the step log uses columns A..T; the calculators' working cells stand right of it
 
 MACRO_TITLES = {
     "main": ("main", "The main macro: the mission of ch. 2.3 and 3.2 (flowcharts C.1-C.3)"),
@@ -311,7 +312,7 @@ CALCULATORS = {
                                ("subtakeoff_back_fuel_lb", "C10", "fuel, backwards (A.13)", "lb"),
                                ("subtakeoff_back_time_min", "C11", "time, backwards (A.13)", "min"))},
 }
-CALC_WORK_COL = "F"  # the calculators' intermediate cells stand in columns F..H
+CALC_WORK_COLS = ("V", "W")  # the calculators' working cells: label, formula (right of the step log)
 
 
 def all_defined_names() -> dict[str, str]:
