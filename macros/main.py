@@ -15,14 +15,13 @@ landing weight at the destination, then the trip.  Its iterations (module ``macr
   and descent distances; the climb distance is iterated from a first guess;
 * diversion climb distance: the same within the diversion range;
 * payload (from fuel and range): root of range(payload) - range, bracketed by the ranges at zero
-  and at maximum payload (ch. 3.2), by scipy's brentq.
+  and at maximum payload (ch. 3.2), by the Illinois method (regula falsi that reuses the two
+  bracket solves).
 
 Each iteration stops at 1/100 of the user's ERRORS (contingency %, range nm) and is capped at
 ``max_iterations``; a miss raises ConvergenceError and no answer is written.
 """
 from __future__ import annotations
-
-from scipy.optimize import brentq
 
 from engine.errors import ConvergenceError, FlightError, InputError
 from macros import mission
@@ -63,6 +62,9 @@ def solve(aircraft, inp: dict, refs: dict | None = None) -> MissionResult:
     kind = input_type(inp, refs)
     oew, taxi = inp["oew"], inp["taxi_fuel_lb"]
     F, P, B, R = (inp.get(k) for k in ("fuel_in", "payload_in", "brw_in", "range_in"))
+    if B is not None and B > inp["mtow"]:
+        raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb exceeds max. take-off weight "
+                         f"{inp['mtow']:.0f} lb")
     if kind == "fuel_payload_brw":
         implied = oew + P + F - taxi
         if abs(implied - B) > 1.0:
@@ -110,20 +112,28 @@ def _payload_from(ctx: "mission.Context", fuel: float, range_nm: float) -> Missi
         raise InputError(f"{ctx.ref('range_in')}: range {range_nm:.0f} nm is shorter than the range at the "
                          f"largest payload allowed ({p_max:.0f} lb, {r_full.range_nm:.0f} nm); the payload is limited "
                          f"by max. payload or MTOW, not by fuel")
-    calls = [0]
-    cap = inp["max_iterations"]
-    tol_nm = inp["range_err_nm"]
-
-    def g(p):
-        calls[0] += 1
-        if calls[0] > cap:
-            raise ConvergenceError("main (payload)", "payload", f"{tol_nm * 0.01:g} nm", cap, "n/a")
-        return ctx.range_from(fuel, p).range_nm - range_nm
-
-    p = brentq(g, 0.0, p_max, xtol=0.5, rtol=1e-12, maxiter=cap)
-    res = ctx.range_from(fuel, p)
-    if abs(res.range_nm - range_nm) > tol_nm:
-        raise ConvergenceError("main (payload)", "payload", f"{tol_nm:g} nm", cap,
-                               f"{res.range_nm - range_nm:.3f} nm")
-    res.iterations += calls[0]
-    return res
+    # Illinois (modified regula falsi) on range(payload) - range inside the bracket [0, p_max],
+    # whose ends are already flown; unknown: payload (lb); tolerance: 1/100 of the range error (nm)
+    cap, tol_nm = inp["max_iterations"], 0.01 * inp["range_err_nm"]
+    a, fa = 0.0, r_zero.range_nm - range_nm
+    b, fb = p_max, r_full.range_nm - range_nm
+    side, total = 0, r_zero.iterations + r_full.iterations
+    for _ in range(cap):
+        x = b - fb * (b - a) / (fb - fa)
+        res = ctx.range_from(fuel, x)
+        fx = res.range_nm - range_nm
+        total += res.iterations
+        if abs(fx) <= tol_nm:
+            res.iterations = total
+            return res
+        if fx * fb < 0:
+            a, fa = b, fb
+            if side == -1:
+                fb *= 0.5
+            side = -1
+        else:
+            if side == 1:
+                fa *= 0.5
+            side = 1
+        b, fb = x, fx
+    raise ConvergenceError("main (payload)", "payload", f"{tol_nm:g} nm", cap, f"{fx:.4f} nm")

@@ -11,8 +11,9 @@ from engine.errors import ConvergenceError, FlightError, InputError
 from engine.tables import OutOfTable
 from macros import subclides, subtakeoff
 from macros.subclides import Schedule
-from macros.subcruise import subcruise
+from macros.subcruise import WeightLimit, subcruise
 
+FIRST_CLIMB_GUESS_NM = 27.0  # the thesis's first guess of the climb distance (ERRATA: flowchart C.1/C.2)
 TRIP = ("taxi", "take-off", "climb", "cruise", "descent", "approach")
 
 
@@ -70,6 +71,7 @@ class Context:
         self.div_climb = Schedule(i["div_climb_cas1_kt"], i["div_climb_cas2_kt"], i["div_climb_mach"])
         self.div_descent = Schedule(i["div_descent_cas1_kt"], i["div_descent_cas2_kt"], i["div_descent_mach"])
         self.cap = i["max_iterations"]
+        self.guess_nm = {"diversion climb": FIRST_CLIMB_GUESS_NM, "climb": FIRST_CLIMB_GUESS_NM}
         self.tol_nm = 0.01 * i["range_err_nm"]
 
     def ref(self, name):
@@ -108,14 +110,17 @@ class Context:
 
     # -- legs ---------------------------------------------------------------------------------
     def _leg(self, what, func, *a, **kw):
+        """Run one leg's macro; any failure becomes a FlightError that names the leg."""
         try:
             return func(*a, **kw)
-        except OutOfTable as exc:
-            raise FlightError(f"{what}: {exc}") from None
-        except FlightError as exc:
-            raise FlightError(f"{what}: {exc}") from None
-        except ValueError as exc:
-            raise FlightError(f"{what}: {exc}") from None
+        except WeightLimit:
+            raise
+        except (OutOfTable, FlightError, ValueError) as exc:
+            msg = str(exc)
+            for kind in ("climb: ", "descent: "):
+                if msg.startswith(kind):
+                    msg = msg[len(kind):]
+            raise FlightError(f"{what}: {msg}") from None
 
     def clides(self, what, kind, sched, w, h1, h2, step):
         """subclides for a leg; the top Mach (for level speed changes) is the leg's cruise Mach."""
@@ -124,7 +129,12 @@ class Context:
                          self.inp["min_roc_ft_min"] if kind == "climb" else 0.0, top)
 
     def cruise(self, what, alt, mach, step, w, **kw):
-        return self._leg(what, subcruise, self.ac, alt, mach, step, w, **kw)
+        try:
+            return self._leg(what, subcruise, self.ac, alt, mach, step, w, **kw)
+        except WeightLimit as exc:
+            raise FlightError(f"{self.ref('range_in')}: range {self.inp.get('range_in') or 0:g} nm is out of reach: "
+                              f"flown backwards, the {what} alone reaches {exc.weight_lb:.0f} lb, above MTOW "
+                              f"{self.inp['mtow']:.0f} lb") from None
 
     def approach(self, w_end):
         """Approach and landing allowance (Assumptions block): Segment ending at ``w_end``."""
@@ -149,7 +159,7 @@ class Context:
                            time_min=-i["hold_time_min"], hold=True)
         ddesc = self.clides("diversion descent", "descent", self.div_descent, hold.w2_lb, hold_alt,
                             i["div_alt_ft"], i["div_descent_step_ft"])
-        d_climb, prev, n = 0.0, None, [0]
+        d_climb, prev, n = self.guess_nm["diversion climb"], None, [0]
         while True:
             self._tick(n, "main (diversion)", "diversion climb distance", f"{self.tol_nm:g} nm",
                        "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
@@ -164,6 +174,7 @@ class Context:
             prev, d_climb = d_climb, abs(dclimb.distance_nm)
             if abs(d_climb - prev) <= self.tol_nm:
                 break
+        self.guess_nm["diversion climb"] = d_climb
         legs = [_fwd("diversion climb", dclimb, 0), _fwd("diversion cruise", dcru, 0),
                 _fwd("diversion descent", ddesc, 0), _fwd("hold", hold, 0, distance=False), app2]
         w = dclimb.w2_lb
@@ -195,24 +206,31 @@ class Context:
                              div_cruise_nm=div_nm, tod_weight_lb=tod)
 
     def _contingency_loop(self, payload, trip_of):
-        """Fixed point C = pct/100 * trip(C) (lb); ``trip_of(w_touchdown)`` flies one pass."""
+        """Root of g(C) = pct/100 · trip(C) - C (lb): a fixed-point step, then secant steps.
+
+        ``trip_of(w_touchdown)`` flies one pass with the contingency C = w_touchdown - ZFW.  The
+        tolerance is 1/100 of the user's contingency error (%) of the trip fuel.
+        """
         i = self.inp
         zfw = i["oew"] + payload
         pct = i["contingency_in"] / 100.0
-        c, last, n = pct * 0.3 * (i["mtow"] - zfw), None, [0]
+        c, prev, n = 0.0, None, [0]
         while True:
             self._tick(n, "main", "contingency fuel", f"{0.01 * i['contingency_err_pct']:g} % of trip fuel",
-                       "n/a" if last is None else f"{last:.3f} lb")
+                       "n/a" if prev is None else f"{abs(prev[1]):.3f} lb")
             res = trip_of(zfw + c)
-            c_new = pct * res.trip_fuel_lb
-            last = abs(c_new - c)
-            if last <= 1e-4 * i["contingency_err_pct"] * res.trip_fuel_lb:
+            g = pct * res.trip_fuel_lb - c
+            if abs(g) <= 1e-4 * i["contingency_err_pct"] * res.trip_fuel_lb:
                 if abs(res.contingency_pct - i["contingency_in"]) > i["contingency_err_pct"]:
                     raise ConvergenceError("main", "contingency fuel", f"{i['contingency_err_pct']:g} %", self.cap,
                                            f"{res.contingency_pct - i['contingency_in']:.3f} %")
                 res.iterations = self.iterations
                 return res
-            c = c_new
+            if prev is None or g == prev[1]:
+                c_new = c + g
+            else:
+                c_new = c - g * (c - prev[0]) / (g - prev[1])
+            prev, c = (c, g), c_new
 
     def range_from(self, fuel: float, payload: float) -> MissionResult:
         """Range (nm) for fuel on board and payload (lb): Table 3.1's range types (C.2)."""
@@ -241,7 +259,7 @@ class Context:
         def one_pass(w_td):
             res_legs, w_land, div_nm = self.reserves_backward(w_td)
             app, desc = self._descent_back(w_land)
-            d_climb, prev, n = 0.0, None, [0]
+            d_climb, prev, n = self.guess_nm["climb"], None, [0]
             while True:
                 self._tick(n, "main (fuel)", "climb distance", f"{self.tol_nm:g} nm",
                            "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
@@ -250,12 +268,13 @@ class Context:
                     raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm is shorter than the climb and "
                                       f"descent ({abs(desc.distance_nm) + d_climb:.0f} nm)")
                 cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], desc.w2_lb,
-                                  distance_nm=-cruise_nm)
+                                  distance_nm=-cruise_nm, w_max_lb=i["mtow"])
                 climb = self.clides("climb", "climb", self.climb, cru.w2_lb, i["cruise_alt_ft"], 1500.0,
                                     i["climb_step_ft"])
                 prev, d_climb = d_climb, abs(climb.distance_nm)
                 if abs(d_climb - prev) <= self.tol_nm:
                     break
+            self.guess_nm["climb"] = d_climb
             to = self._leg("take-off", subtakeoff.takeoff_backward, self.ac, climb.w2_lb)
             brw = to.weight_lb
             fuel = brw - (i["oew"] + payload) + i["taxi_fuel_lb"]

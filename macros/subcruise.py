@@ -21,6 +21,14 @@ from macros import subcd, subfuel
 MAX_STEPS = 100000  # step cap of one segment (a 10 lb step over 1 000 000 lb)
 
 
+class WeightLimit(ValueError):
+    """A backward run passed its weight limit (``w_max_lb``)."""
+
+    def __init__(self, weight_lb: float, limit_lb: float):
+        self.weight_lb, self.limit_lb = weight_lb, limit_lb
+        super().__init__(f"weight {weight_lb:.0f} lb passes the limit {limit_lb:.0f} lb")
+
+
 def hold_mach(aircraft, w_delta_lb: float) -> float:
     """Recommended holding Mach by W/δ (lb), Table A.14."""
     return aircraft.hold(w_delta_lb, "mach")
@@ -88,11 +96,12 @@ def _step(aircraft, alt_ft, mach, p0: CruisePoint, dw: float, hold: bool):
 
 def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb: float, *,
               w2_lb: float | None = None, distance_nm: float | None = None, time_min: float | None = None,
-              hold: bool = False) -> CruiseResult:
+              hold: bool = False, w_max_lb: float | None = None) -> CruiseResult:
     """Cruise (or hold, ``hold=True``, Mach from A.14) from weight ``w1_lb`` until ``w2_lb``,
     ``distance_nm`` or ``time_min`` (exactly one); integrated range, ch. 2.4.4 and 3.2.1.
 
-    Units: altitude ft, step lb, weights lb, distance nm, time min.
+    Units: altitude ft, step lb, weights lb, distance nm, time min.  ``w_max_lb``: a backward run
+    that passes this weight raises :class:`WeightLimit` (the main macro passes MTOW).
     """
     given = [v for v in (w2_lb, distance_nm, time_min) if v is not None]
     if len(given) != 1:
@@ -116,6 +125,8 @@ def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb
         remaining = target - done
         if remaining <= 1e-9 * max(1.0, target):
             break
+        if w_max_lb is not None and p.weight_lb > w_max_lb:
+            raise WeightLimit(p.weight_lb, w_max_lb)
         dw = step_lb
         if kind == "w":
             dw = min(step_lb, remaining)
