@@ -15,6 +15,10 @@ from engine.errors import InputError, TripfuelError
 from engine.tables import OutOfTable
 
 
+# Modules that add commands: each has register(add), add(name, func, help) -> subparser.
+COMMAND_MODULES = ("engine.cli_mission", "engine.cli_studies", "engine.cli_batch")
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2
         self.exit(2, f"tripfuel: error: {message}\n")
@@ -177,12 +181,15 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--weight-1500-lb", type=_positive("--weight-1500-lb"))
     s = add("hold-mach", cmd_hold_mach, "holding Mach at 1500 ft by W/δ (A.14)")
     s.add_argument("--w-delta-lb", type=_positive("--w-delta-lb"), required=True)
-    try:
-        from engine import cli_mission
-        cli_mission.register(add)
-    except ImportError as exc:  # pragma: no cover - only while the mission commands are absent
-        if "cli_mission" not in str(exc):
-            raise
+    import importlib
+    for mod in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(mod)
+        except ModuleNotFoundError as exc:  # a command module not written yet
+            if exc.name != mod:
+                raise
+            continue
+        module.register(add)
     return p
 
 
