@@ -73,6 +73,9 @@ def render(spec: BookSpec, path: Path) -> None:
             ws.merge_cells(m)
         if s.freeze:
             ws.freeze_panes = s.freeze
+        ws.page_setup.orientation = "landscape"      # printable: one page wide
+        ws.sheet_properties.pageSetUpPr.fitToPage = True
+        ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = 1, 0
     for name, ref in spec.names.items():
         wb.defined_names[name] = DefinedName(name, attr_text=ref)
     wb.properties.created = wb.properties.modified = _FIXED_TIME

@@ -107,6 +107,7 @@ def _input_sheet(book: BookSpec) -> None:
         s.put("J" + row, unit, "unit")
     s.put("A30", "warnings:", "section")
     s.put("B31", None, "status")
+    s.merges.append("B31:J33")
     s.put("A34", "ASSUMPTIONS: what the thesis needs but does not give (docs/ASSUMPTIONS.md)", "section")
     for ref, text in (("A35", "quantity"), ("C35", "value"), ("D35", "unit"), ("E35", "source")):
         s.put(ref, text, "header")

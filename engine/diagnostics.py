@@ -39,6 +39,18 @@ class Collector:
         if (side == "low" and value < e.extreme) or (side == "high" and value > e.extreme):
             e.extreme, e.message = value, message
 
+    def short_messages(self) -> list[str]:
+        """One short line per warning kind, for the workbook's warnings cell."""
+        out = []
+        for key, e in self.entries.items():
+            if isinstance(key, tuple) and len(key) == 3:
+                table, axis, side = key
+                out.append(f"Table {table}: {axis} {'above' if side == 'high' else 'below'} the table, "
+                           f"{'up' if side == 'high' else 'down'} to {e.extreme:.6g} (extrapolated, {e.count}×)")
+            else:
+                out.append(e.message)
+        return out
+
     def messages(self) -> list[str]:
         out = []
         for e in self.entries.values():

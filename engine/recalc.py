@@ -22,7 +22,7 @@ STATUS_OK = "OK"
 def outputs_of(r: run.Run, seconds: float) -> dict:
     """Named output cell -> value."""
     res, chk = r.result, r.check
-    warn = "; ".join(r.warnings) if r.warnings else "none"
+    warn = "; ".join(r.warnings_short) if r.warnings_short else "none"
     v = {"fuel_out": round(res.fuel_on_board_lb, 1), "payload_out": round(res.payload_lb, 1),
          "brw_out": round(res.brake_release_weight_lb, 1), "range_out": round(res.range_nm, 2),
          "contingency_out": round(res.contingency_pct, 4), "trip_fuel_out": round(res.trip_fuel_lb, 1),
@@ -31,7 +31,7 @@ def outputs_of(r: run.Run, seconds: float) -> dict:
          "converged_out": "yes" if res.converged else "no", "runtime_out": round(seconds, 3),
          "warnings_out": warn,
          "status_out": f"{STATUS_OK}: {res.input_type.replace('_', ' + ')} solved in {res.iterations} iterations"
-                       + (f"; {len(r.warnings)} warning(s), see below" if r.warnings else "")}
+                       + (f"; {len(r.warnings)} warning(s): see below and the main sheet" if r.warnings else "")}
     if chk is not None:
         v.update({"fuel_check": round(res.fuel_on_board_lb, 1), "payload_check": round(res.payload_lb, 1),
                   "brw_check": round(res.brake_release_weight_lb, 1), "range_check": round(chk.range_nm, 2),

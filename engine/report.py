@@ -81,7 +81,7 @@ def step_logs(aircraft, inputs: dict, run) -> dict:
     res, chk = run.result, run.check
     logs = {m: [] for m in layout.MACRO_SHEETS}
     logs["main"] = [[f"input type: {res.input_type}; iterations: {res.iterations}; run time {run.seconds:.3f} s"]] \
-        + segment_rows(res.segments)
+        + segment_rows(res.segments) + [[]] + [["warning", w] for w in run.warnings]
     first_cruise = None
     for s in res.segments:
         if isinstance(s.detail, ClimbResult):

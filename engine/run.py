@@ -22,6 +22,7 @@ class Run:
     check: object             # macros.check.CheckResult
     warnings: list = field(default_factory=list)
     seconds: float = 0.0
+    warnings_short: list = field(default_factory=list)   # one short line each, for the workbook cell
 
 
 def solve(aircraft, inputs: dict, refs: dict | None = None, with_check: bool = True) -> Run:
@@ -34,7 +35,7 @@ def solve(aircraft, inputs: dict, refs: dict | None = None, with_check: bool = T
         except OutOfTable as exc:
             raise FlightError(str(exc)) from None
     res.warnings = w.messages()
-    return Run(res, chk, res.warnings, time.perf_counter() - t0)
+    return Run(res, chk, res.warnings, time.perf_counter() - t0, w.short_messages())
 
 
 def result_dict(run: Run) -> dict:
