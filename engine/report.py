@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from engine import layout
+from engine.spec import header, title
 from macros import subfuel, subnewton, subidlefnd
 from macros.subclides import ClimbResult
 from macros.subcruise import CruiseResult
@@ -20,7 +21,7 @@ def _r(x, nd=6):
 
 
 def segment_rows(segments) -> list[list]:
-    rows = [SEGMENT_HEADER]
+    rows = [header(SEGMENT_HEADER)]
     for s in segments:
         rows.append([s.name, _r(s.fuel_lb, 1), _r(s.time_min, 2), _r(s.distance_nm, 1), _r(s.w_start_lb, 1),
                      _r(s.w_end_lb, 1)])
@@ -28,9 +29,9 @@ def segment_rows(segments) -> list[list]:
 
 
 def _climb_block(name: str, r: ClimbResult) -> list[list]:
-    rows = [[f"{name}: {r.steps[0].start.alt_ft:.0f} ft -> {r.steps[-1].end.alt_ft:.0f} ft, "
-             f"weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, time {r.time_min:.3f} min, distance {r.distance_nm:.2f} nm, "
-             f"fuel {r.fuel_lb:.1f} lb"], CLIMB_HEADER]
+    rows = [title(f"{name}: {r.steps[0].start.alt_ft:.0f} ft -> {r.steps[-1].end.alt_ft:.0f} ft, "
+                  f"weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, time {r.time_min:.3f} min, "
+                  f"distance {r.distance_nm:.2f} nm, fuel {r.fuel_lb:.1f} lb"), header(CLIMB_HEADER)]
 
     def line(p, st=None):
         return [_r(p.alt_ft, 1), p.regime, _r(p.cas_kt, 2), _r(p.mach, 4), _r(p.tas_kt, 2), _r(p.w_delta_lb, 0),
@@ -45,8 +46,8 @@ def _climb_block(name: str, r: ClimbResult) -> list[list]:
 
 
 def _cruise_block(name: str, r: CruiseResult) -> list[list]:
-    rows = [[f"{name}: weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, distance {r.distance_nm:.2f} nm, "
-             f"time {r.time_min:.2f} min, fuel {r.fuel_lb:.1f} lb"], CRUISE_HEADER]
+    rows = [title(f"{name}: weight {r.w1_lb:.1f} -> {r.w2_lb:.1f} lb, distance {r.distance_nm:.2f} nm, "
+                  f"time {r.time_min:.2f} min, fuel {r.fuel_lb:.1f} lb"), header(CRUISE_HEADER)]
     d = t = 0.0
     for k, p in enumerate(r.steps):
         sd = r.step_distance_nm[k - 1] if k else None
@@ -62,15 +63,15 @@ def _cruise_block(name: str, r: CruiseResult) -> list[list]:
 def _fuel_blocks(aircraft, what: str, alt: float, mach: float, fn: float):
     """subfuel and subnewton log blocks for one corrected fuel flow look-up."""
     det = subfuel.cff_detail(aircraft, alt, mach, fn)
-    fuel = [[f"{what}: altitude {alt:.0f} ft, Mach {mach:.4f}, F_N/δ {fn:.1f} lb/engine"],
-            ["table", "altitude (ft)", "CFF at Mach, F_N/δ (lb/hr/eng)"]]
+    fuel = [title(f"{what}: altitude {alt:.0f} ft, Mach {mach:.4f}, F_N/δ {fn:.1f} lb/engine"),
+            header(["table", "altitude (ft)", "CFF at Mach, F_N/δ (lb/hr/eng)"])]
     fuel += [[k, a, _r(v, 3)] for k, a, v in zip(det["keys"], det["alts_ft"], det["values"])]
     fuel.append(["result", _r(alt, 1), _r(det["cff_lb_hr"], 3)])
     if len(det["alts_ft"]) == 1:
         return fuel, [[f"{what}: {alt:g} ft is a table altitude ({det['keys'][0]}): no interpolation across altitude"]]
     coef = subnewton.divided_differences(det["alts_ft"], det["values"])
-    newton = [[f"{what}: Newton divided differences through the tables (C.9)"],
-              ["altitude (ft)", "CFF (lb/hr/eng)", "coefficient"]]
+    newton = [title(f"{what}: Newton divided differences through the tables (C.9)"),
+              header(["altitude (ft)", "CFF (lb/hr/eng)", "coefficient"])]
     newton += [[a, _r(v, 3), c] for a, v, c in zip(det["alts_ft"], det["values"], coef)]
     newton.append(["at altitude", _r(alt, 1), _r(det["cff_lb_hr"], 6)])
     return fuel, newton
@@ -80,7 +81,7 @@ def step_logs(aircraft, inputs: dict, run) -> dict:
     """Rows for every macro sheet's step log (first row of each block is its title)."""
     res, chk = run.result, run.check
     logs = {m: [] for m in layout.MACRO_SHEETS}
-    logs["main"] = [[f"input type: {res.input_type}; iterations: {res.iterations}; run time {run.seconds:.3f} s"]] \
+    logs["main"] = [title(f"input type: {res.input_type}; iterations: {res.iterations}; run time {run.seconds:.3f} s")] \
         + segment_rows(res.segments) + [[]] + [["warning", w] for w in run.warnings]
     first_cruise = None
     for s in res.segments:
@@ -103,22 +104,22 @@ def step_logs(aircraft, inputs: dict, run) -> dict:
         f2, n2 = _fuel_blocks(aircraft, "first cruise step", alt, p.mach, p.fn_delta_lb)
         logs["subfuel"] += [[]] + f2
         logs["subnewton"] += [[]] + n2
-        logs["subcd"] = [["step", "Mach", "CL", "CD (polar)", "drag factor", "CD used"],
+        logs["subcd"] = [header(["step", "Mach", "CL", "CD (polar)", "drag factor", "CD used"]),
                          ["first cruise step", _r(p.mach, 4), _r(p.cl, 5), _r(aircraft.polar(p.mach, p.cl), 6),
                           aircraft.drag_factor, _r(p.cd, 6)]]
     if climb is not None:
         top = climb.steps[-1].end
-        logs["subidlefnd"] = [["point", "altitude (ft)", "Mach", "max. climb F_N/δ (A.9)", "idle F_N/δ (A.10)",
-                               "idle CFF (A.11)", f"idle fuel flow per engine ({aircraft.idle_ff_reading})"],
+        logs["subidlefnd"] = [header(["point", "altitude (ft)", "Mach", "max. climb F_N/δ (A.9)", "idle F_N/δ (A.10)",
+                                      "idle CFF (A.11)", f"idle fuel flow per engine ({aircraft.idle_ff_reading})"]),
                               ["top of climb", _r(top.alt_ft, 1), _r(top.mach, 4),
                                _r(subidlefnd.max_climb_fn_delta_lb(aircraft, top.alt_ft, top.mach), 2),
                                _r(subidlefnd.idle_fn_delta_lb(aircraft, top.alt_ft, top.mach), 2),
                                _r(subidlefnd.idle_cff_lb_hr(aircraft, top.alt_ft, top.mach), 2),
                                _r(subidlefnd.idle_fuel_flow_lb_hr(aircraft, top.alt_ft, top.mach), 2)]]
     if chk is not None:
-        logs["check"] = [["flown forward once from brake release weight "
-                          f"{res.brake_release_weight_lb:.1f} lb"],
-                         ["quantity", "check", "solve", "check - solve"],
+        logs["check"] = [title("flown forward once from brake release weight "
+                               f"{res.brake_release_weight_lb:.1f} lb"),
+                         header(["quantity", "check", "solve", "check - solve"]),
                          ["range (nm)", _r(chk.range_nm, 2), _r(res.range_nm, 2), _r(chk.range_diff_nm, 3)],
                          ["trip fuel (lb)", _r(chk.trip_fuel_lb, 1), _r(res.trip_fuel_lb, 1),
                           _r(chk.trip_fuel_diff_lb, 2)],

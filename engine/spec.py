@@ -40,3 +40,19 @@ class BookSpec:
         s = SheetSpec(title)
         self.sheets.append(s)
         return s
+
+
+class StyledRow(list):
+    """A step-log row with a style key ('header' for column headers, 'section' for block titles)."""
+
+    def __init__(self, cells, style: str):
+        super().__init__(cells)
+        self.style = style
+
+
+def header(cells) -> StyledRow:
+    return StyledRow(cells, "header")
+
+
+def title(text: str) -> StyledRow:
+    return StyledRow([text], "section")
