@@ -32,7 +32,8 @@ from macros.subnewton import newton
 
 
 def stencil(alts_ft, alt_ft: float) -> tuple[int, ...]:
-    """Indices of the (up to) four tables used at ``alt_ft`` (module docstring)."""
+    """Indices of the (up to) four tables used at ``alt_ft`` (ft), ascending altitudes ``alts_ft``
+    (ft); the stencil of the module docstring (ch. 3.3.2, flowchart C.8)."""
     n = len(alts_ft)
     if n <= 4:
         return tuple(range(n))

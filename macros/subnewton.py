@@ -27,7 +27,8 @@ def newton(xs, ys, x: float) -> float:
     """Value at ``x`` of the polynomial through (xs, ys), Newton form, Horner evaluation (C.9).
 
     With four points this is the thesis's cubic; it reproduces cubic data exactly and the
-    given points exactly.
+    given points exactly.  Units: those of the data (here altitude in ft, corrected fuel flow in
+    lb/hr/engine).
     """
     coef = divided_differences(xs, ys)
     n = len(xs)

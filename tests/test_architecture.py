@@ -1,0 +1,74 @@
+"""The project's structural promises: one I/O module, small macro modules, cited docstrings."""
+from __future__ import annotations
+
+import ast
+import importlib
+import inspect
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SOURCES = sorted((ROOT / "engine").glob("*.py")) + sorted((ROOT / "macros").glob("*.py"))
+CITATION = re.compile(r"\b(eqs?\.|Table|Tables|ch\.|Appendix|Figure|flowchart|C\.\d)", re.I)
+UNIT = re.compile(r"\b(lb|ft|kt|nm|min|lb/hr|ft/min|ft²|%)\b|\(-\)|Mach|\bCL\b|\bCD\b|ratio|θ|δ|σ")
+
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            out.add(node.module.split(".")[0])
+    return out
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_only_book_touches_openpyxl_and_formulas(path):
+    used = _imports(path) & {"openpyxl", "formulas", "schedula"}
+    if path.name == "book.py" and path.parent.name == "engine":
+        assert {"openpyxl"} <= _imports(path)
+    else:
+        assert not used, f"{path.name} imports {used}; only engine/book.py may"
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "macros").glob("sub*.py")) + [ROOT / "macros" / "main.py",
+                                                                              ROOT / "macros" / "check.py"],
+                         ids=lambda p: p.name)
+def test_one_macro_module_is_small(path):
+    n = len(path.read_text(encoding="utf-8").splitlines())
+    assert n <= 330, f"{path.name} has {n} lines; a thesis macro is one module of at most about 300 lines"
+
+
+PHYSICS = ["engine.isa", "engine.airspeed", "engine.aero", "macros.subcd", "macros.subidlefnd", "macros.subfuel",
+           "macros.subnewton", "macros.subtakeoff", "macros.subcruise", "macros.subclides"]
+
+
+def _public_functions():
+    for name in PHYSICS:
+        mod = importlib.import_module(name)
+        for fname, f in inspect.getmembers(mod, inspect.isfunction):
+            if f.__module__ == name and not fname.startswith("_"):
+                yield pytest.param(f, id=f"{name}.{fname}")
+
+
+@pytest.mark.parametrize("func", list(_public_functions()))
+def test_physics_docstrings_cite_the_thesis_and_units(func):
+    doc = inspect.getdoc(func) or ""
+    module_doc = inspect.getdoc(inspect.getmodule(func)) or ""
+    assert doc, f"{func.__qualname__} has no docstring"
+    assert CITATION.search(doc) or CITATION.search(module_doc), \
+        f"{func.__qualname__}: the docstring names no equation, table or chapter"
+    assert UNIT.search(doc), f"{func.__qualname__}: the docstring gives no unit"
+
+
+def test_no_appendix_table_numbers_in_code():
+    """Distinctive Appendix A numbers never appear in the engine's source (tables live in the workbook)."""
+    samples = ["29585", "32971", "16613", "25233", "0.02838", "851400", "159410"]
+    for path in SOURCES:
+        text = path.read_text(encoding="utf-8")
+        for s in samples:
+            assert s not in text, f"{path.name} contains the table value {s}"
