@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 BOOK   ?= workbook/aircraft.xlsx
 STAMP  := $(VENV)/.installed
 
-.PHONY: run test workbook compare sensitivity bench clean
+.PHONY: run test workbook compare sensitivity studies bench clean
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -27,6 +27,10 @@ compare: $(STAMP)
 
 sensitivity: $(STAMP)
 	$(PY) scripts/sensitivity.py
+
+studies: $(STAMP)
+	$(VENV)/bin/tripfuel payload-range --png docs/payload_range.png
+	$(VENV)/bin/tripfuel drag-study --payload 40000 --range 2500 --png docs/drag_study.png
 
 bench: $(STAMP)
 	$(PY) bench/run.py

@@ -27,6 +27,8 @@ REGIMES = frozenset({"cas", "eas", "mach", "tas"})
 """Climb/descent speed schedules accepted by psi and acceleration_factor (eq. 2.5-15)."""
 
 _Q_FACTOR_LB_FT2 = 0.7 * P0_LB_FT2  # (gamma/2) p0, lb/ft^2
+Q_FACTOR_LB_FT2 = _Q_FACTOR_LB_FT2
+"""(gamma/2) p0 = 0.7 p0, lb/ft^2: CL = (W/delta) / (Q M^2 S), D/delta = CD Q M^2 S (eqs. 2.4-4, 2.4-5)."""
 _INF = math.inf
 
 

@@ -30,6 +30,18 @@ class Aircraft:
     idle_ff_reading: str = "plain"
     speed_change: str = "instant"     # speed changes at 10000 ft / top of climb & descent (subclides)
     cff_alt_method: str = "newton4"   # subfuel across altitude: Newton 4-point (thesis) or linear
+    # Look-ups that depend on the altitude (and Mach) only, computed once per aircraft and reused
+    # across weights, iterations and missions (macros.subfuel, subclides, subcruise).  It is
+    # emptied whenever an attribute is set, so a cached value never outlives its inputs.
+    memo: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    MEMO_MAX = 200000   # entries; the memo starts afresh beyond this (a long batch of varied missions)
+
+    def __setattr__(self, name, value):
+        object.__setattr__(self, name, value)
+        memo = self.__dict__.get("memo")
+        if memo and name != "memo":
+            memo.clear()
 
     @property
     def cff_alts_ft(self) -> tuple:

@@ -83,27 +83,72 @@ def render(spec: BookSpec, path: Path) -> None:
     _atomic_save(wb, Path(path))
 
 
+TEMP_PREFIX, TEMP_SUFFIX = ".tripfuel-", ".xlsx"   # the temporary file of a write, beside its target
+STALE_TEMP_S = 60.0   # a temporary file older than this is left over from a killed run
+
+
 def _atomic_save(wb, path: Path) -> None:
-    """Save to a temporary file beside ``path``, fsync it, then rename it over ``path``."""
+    """Save to a temporary file beside ``path``, fsync it, then rename it over ``path``.
+
+    A kill at any moment leaves either the old file or the complete new one (and at worst a
+    stray temporary file, which :func:`clean_stale_temps` removes later).  An OS error (a
+    read-only folder, a full disk) is an InputError and leaves ``path`` unchanged.
+    """
     path = Path(path)
-    if path.exists():
-        mode = path.stat().st_mode & 0o777
-    else:
-        umask = os.umask(0)
-        os.umask(umask)
-        mode = 0o666 & ~umask
-    fd, tmp = tempfile.mkstemp(prefix=".tripfuel-", suffix=".xlsx", dir=path.parent)
     try:
-        os.fchmod(fd, mode)
+        if path.exists():
+            mode = path.stat().st_mode & 0o777
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        fd, tmp = tempfile.mkstemp(prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX, dir=path.parent)
+    except OSError as exc:
+        raise InputError(f"{path.parent}: cannot write into this folder ({exc.strerror or type(exc).__name__}); "
+                         f"nothing was written") from None
+    try:
         with os.fdopen(fd, "wb") as fh:
+            os.fchmod(fh.fileno(), mode)
             wb.save(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise InputError(f"{path}: cannot be written ({exc.strerror or type(exc).__name__}); "
+                             f"the file is unchanged") from None
         raise
+    try:  # make the rename itself durable
+        dfd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dfd)
+        finally:
+            os.close(dfd)
+    except OSError:
+        pass
+
+
+def clean_stale_temps(folder: Path, max_age_s: float = STALE_TEMP_S) -> list[Path]:
+    """Remove temporary files of killed writes (``.tripfuel-*.xlsx``) older than ``max_age_s``.
+
+    Younger ones may belong to a write in progress and are left alone.  Returns what was removed.
+    """
+    import time
+    removed, now = [], time.time()
+    try:
+        entries = list(Path(folder).glob(f"{TEMP_PREFIX}*{TEMP_SUFFIX}"))
+    except OSError:
+        return removed
+    for p in entries:
+        try:
+            if now - p.stat().st_mtime > max_age_s:
+                p.unlink()
+                removed.append(p)
+        except OSError:
+            pass
+    return removed
 
 
 # --------------------------------------------------------------------------------------------
@@ -134,9 +179,14 @@ class Book:
             raise InputError(f"{self.path}: cannot be read (permission denied)") from None
         except Exception as exc:  # zipfile.BadZipFile, KeyError, InvalidFileException, ...
             raise InputError(f"{self.path}: not a readable .xlsx workbook ({type(exc).__name__}: "
-                             f"{str(exc).splitlines()[0] if str(exc) else 'corrupt'})") from None
+                             f"{str(exc).splitlines()[0] if str(exc) else 'corrupt'}); give an .xlsx file "
+                             f"saved by Excel or LibreOffice (Excel 2007-365 format)") from None
 
     # -- defined names ------------------------------------------------------------------------
+    def has_name(self, name: str) -> bool:
+        """Whether the workbook defines ``name`` (optional fields of older workbooks may lack it)."""
+        return self.wb.defined_names.get(name) is not None
+
     def locate(self, name: str) -> tuple[str, str]:
         """(sheet, top-left cell) of a defined name; a missing name is an InputError."""
         dn = self.wb.defined_names.get(name)
@@ -175,7 +225,8 @@ class Book:
         out = {}
         for spec in layout.TABLES:
             if spec.sheet not in self.wb.sheetnames:
-                raise InputError(f"sheet '{spec.sheet}' (Table {spec.key}, {spec.title}) is missing from the workbook")
+                raise InputError(f"sheet '{spec.sheet}' (Table {spec.key}, {spec.title}) is missing from the workbook; "
+                                 f"restore it, e.g. copy it from a fresh 'make workbook'")
             t = self._read_table(spec)
             if t is not None:
                 out[spec.key] = t
@@ -317,8 +368,23 @@ class Book:
 
 
 def _first_line(exc) -> str:
+    """One line of an exception's message; ``formulas`` errors carry (format, args) tuples."""
+    args = getattr(exc, "args", ())
     text = str(exc)
-    return text.splitlines()[0] if text else type(exc).__name__
+    if len(args) > 1 and isinstance(args[0], str) and "%" in args[0]:
+        try:
+            text = args[0] % tuple(args[1:])
+        except (TypeError, ValueError):
+            pass
+    text = " ".join(text.split())
+    return text or type(exc).__name__
+
+
+def _quiet_formulas() -> None:
+    """``formulas`` reports a failed evaluation through schedula's logger, with a traceback; tripfuel
+    reports it as an InputError that names the cell instead."""
+    import logging
+    logging.getLogger("schedula").setLevel(logging.CRITICAL)
 
 
 def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
@@ -331,6 +397,7 @@ def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
     """
     import formulas
     import numpy as np
+    _quiet_formulas()
     here = f"{sheet}!{cell}"
     if (sheet, cell) in _stack:
         raise InputError(f"{here}: formula {text} is circular (it refers back to itself through "
@@ -382,7 +449,12 @@ def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
     except InputError:
         raise
     except Exception as exc:
-        raise InputError(f"{here}: formula {text} could not be evaluated ({_first_line(exc)})") from None
+        inner = getattr(exc, "ex", None) or exc
+        if isinstance(inner, NotImplementedError):
+            raise InputError(f"{here}: formula {text} uses a function that is unknown, or not implemented by "
+                             f"the engine's formula evaluator (the 'formulas' package); use arithmetic or common "
+                             f"functions (SUM, MIN, MAX, IF, ROUND, ...)") from None
+        raise InputError(f"{here}: formula {text} could not be evaluated ({_first_line(inner)})") from None
     if hasattr(val, "shape") or isinstance(val, (list, tuple)):
         val = np.asarray(val, dtype=object).ravel()[0]
     if hasattr(val, "item"):
@@ -397,14 +469,30 @@ def evaluate_formula(wb, sheet: str, cell: str, text: str, _stack: tuple = ()):
 # --------------------------------------------------------------------------------------------
 # Writing
 # --------------------------------------------------------------------------------------------
-def write_results(path: Path, values: dict, logs: dict, out: Path | None = None, force: bool = False) -> Path:
+def _check_storable(wb) -> None:
+    """An infinite or NaN number (which another program may have written) cannot be saved: openpyxl
+    would write it as a blank.  Refuse, rather than lose the user's cell."""
+    for ws in wb.worksheets:
+        for row in ws.iter_rows():
+            for c in row:
+                v = c.value
+                if isinstance(v, float) and not math.isfinite(v):
+                    raise InputError(f"{ws.title}!{c.coordinate}: holds the number {v}, which an .xlsx file cannot "
+                                     f"store; a finite number is required; nothing was written")
+
+
+def write_results(path: Path, values: dict, logs: dict, out: Path | None = None, force: bool = False,
+                  studies: dict | None = None, book: "Book | None" = None) -> Path:
     """Write named output ``values`` and step ``logs`` into the workbook; return the path written.
 
     ``values``: defined name -> value (only output names are accepted).
     ``logs``: macro sheet -> list of rows (the first row is the header), written from the sheet's
-    ``<macro>_log`` anchor after clearing the old log.  The write goes to a temporary file and is
+    ``<macro>_log`` anchor after clearing the old log.
+    ``studies``: study sheet name (layout.STUDY_SHEETS) -> content for :func:`write_study_sheet`;
+    those sheets are replaced, and the charts of study sheets written earlier are rebuilt from
+    their cells (see :func:`restore_study_charts`).  The write goes to a temporary file and is
     renamed over the target; if LibreOffice holds the file open (its lock file exists), nothing is
-    written unless ``force``.
+    written unless ``force``.  ``book``: ``path`` already opened (it is then not read again).
     """
     path = Path(path)
     target = Path(out) if out else path
@@ -412,13 +500,16 @@ def write_results(path: Path, values: dict, logs: dict, out: Path | None = None,
         if lock_file(p).exists() and not force:
             raise InputError(f"{p}: the file is open in LibreOffice ({lock_file(p).name} exists); close it "
                              f"first, or use --force; nothing was written")
+    if not target.parent.is_dir():
+        raise InputError(f"{target.parent}: no such folder; nothing was written")
     if not os.access(target.parent, os.W_OK):
         raise InputError(f"{target.parent}: folder is not writable; nothing was written")
     if target.exists() and not os.access(target, os.W_OK):
         raise InputError(f"{target}: file is read-only; nothing was written")
     output_names = {f.name for f in layout.OUTPUT_FIELDS}
-    book = Book(path)
+    book = book if book is not None else Book(path)
     wb = book.wb
+    _check_storable(wb)
     for name, v in values.items():
         if name not in output_names:
             raise ValueError(f"refusing to write non-output name {name!r}")
@@ -437,10 +528,149 @@ def write_results(path: Path, values: dict, logs: dict, out: Path | None = None,
                 if not isinstance(cell, openpyxl.cell.cell.MergedCell):
                     cell.value = None
         for i, row in enumerate(rows):
+            style = STYLES.get(getattr(row, "style", ""), {})
             for j, v in enumerate(row):
                 c = ws.cell(r0 + i, c0 + j, v)
-                if i == 0:
-                    for attr, val in STYLES["header"].items():
-                        setattr(c, attr, val)
+                for attr, val in style.items():
+                    setattr(c, attr, val)
+    for name, content in (studies or {}).items():
+        write_study_sheet(wb, name, content)
+    restore_study_charts(wb, skip=set(studies or ()))
     _atomic_save(wb, target)
     return target
+
+
+# --------------------------------------------------------------------------------------------
+# Study sheets (PayloadRange, DragStudy) with native charts (docs/STUDIES.md)
+# --------------------------------------------------------------------------------------------
+def _study_spec(name: str) -> layout.StudySheet:
+    for spec in layout.STUDY_SHEETS:
+        if spec.name == name:
+            return spec
+    raise ValueError(f"no study sheet {name!r}; known: {', '.join(s.name for s in layout.STUDY_SHEETS)}")
+
+
+def _put_table(ws, row: int, col: int, header: list, rows: list, formats: list | None) -> None:
+    for j, text in enumerate(header):
+        c = ws.cell(row, col + j, text)
+        for attr, val in STYLES["header"].items():
+            setattr(c, attr, val)
+    for i, values in enumerate(rows):
+        for j, v in enumerate(values):
+            c = ws.cell(row + 1 + i, col + j, v)
+            c.border = _BOX
+            if formats and j < len(formats) and formats[j] and _is_number(v):
+                c.number_format = formats[j]
+
+
+def write_study_sheet(wb, name: str, content: dict) -> None:
+    """Create or replace the study sheet ``name`` (a layout.STUDY_SHEETS entry) and add its charts.
+
+    ``content`` (built by :mod:`engine.studies`): ``title``, ``subtitle``, ``status`` (one line;
+    an "ERROR: ..." status is shown in red), ``header``/``rows``/``formats`` of the main table
+    (from column A of the spec's header row), ``blocks`` (more tables: ``anchor``, ``header``,
+    ``rows``, ``formats``) and ``notes`` (lines below the main table).  Plain values only, no
+    formulas.  The charts are built from the written cells by :func:`_add_study_charts`.
+    """
+    spec = _study_spec(name)
+    if name in wb.sheetnames:
+        index = wb.sheetnames.index(name)
+        wb.remove(wb[name])
+        ws = wb.create_sheet(name, index)
+    else:
+        ws = wb.create_sheet(name)
+    ws["A1"] = content.get("title", name)
+    ws["A1"].font = STYLES["title"]["font"]
+    ws["A2"] = content.get("subtitle")
+    ws["A2"].font = STYLES["subtitle"]["font"]
+    status = content.get("status", "")
+    ws["A3"] = status
+    for attr, val in STYLES["status" if status.startswith("ERROR") else "note"].items():
+        setattr(ws["A3"], attr, val)
+    ws["A3"].alignment = Alignment(wrap_text=False)
+    rows = content.get("rows", [])
+    _put_table(ws, spec.header_row, 1, content.get("header", []), rows, content.get("formats"))
+    for block in content.get("blocks", []):
+        col_letters, r0 = coordinate_from_string(block["anchor"])
+        _put_table(ws, r0, column_index_from_string(col_letters), block["header"], block["rows"],
+                   block.get("formats"))
+    for k, line in enumerate(content.get("notes", [])):
+        c = ws.cell(spec.header_row + len(rows) + 2 + k, 1, line)
+        for attr, val in STYLES["note"].items():
+            setattr(c, attr, val)
+    for j in range(1, 17):
+        ws.column_dimensions[get_column_letter(j)].width = 14
+    for col, width in {"A": 16, **content.get("widths", {})}.items():
+        ws.column_dimensions[col].width = width
+    _add_study_charts(ws, spec)
+
+
+def restore_study_charts(wb, skip: set = frozenset()) -> None:
+    """Rebuild the charts of every study sheet present in ``wb`` (except ``skip``) from its cells.
+
+    openpyxl drops the charts of a file it loads; without this, a recalc with a study switched
+    off would save its sheet without the chart.
+    """
+    for spec in layout.STUDY_SHEETS:
+        if spec.name in wb.sheetnames and spec.name not in skip:
+            _add_study_charts(wb[spec.name], spec)
+
+
+_SERIES_COLORS = ("1F77B4", "D62728", "2CA02C")  # blue (tripfuel), red (thesis), green
+
+
+def _cell_text(ws, text: str) -> str:
+    """``text``, or the text of the cell it names ("=G5")."""
+    if text.startswith("="):
+        v = ws[text[1:]].value
+        return "" if v is None else str(v)
+    return text
+
+
+def _add_study_charts(ws, spec: layout.StudySheet) -> None:
+    """The native scatter charts of ``spec`` over the values in ``ws``; a chart without data is left out."""
+    from openpyxl.chart import Reference, ScatterChart, Series
+    from openpyxl.chart.shapes import GraphicalProperties
+    ws._charts = []  # a fresh chart list (a loaded sheet has none; a rewritten one must not double them)
+    for ch in spec.charts:
+        chart = ScatterChart()
+        chart.title = _cell_text(ws, ch.title)
+        chart.style = 13
+        chart.x_axis.title = _cell_text(ws, ch.x_title)
+        chart.y_axis.title = _cell_text(ws, ch.y_title)
+        chart.x_axis.delete = chart.y_axis.delete = False  # openpyxl >= 3.1 hides the axes otherwise
+        chart.x_axis.tickLblPos = chart.y_axis.tickLblPos = "low"  # labels at the edges, not at the zero line
+        chart.legend.position = "b"
+        if ch.x_min is not None:
+            chart.x_axis.scaling.min = ch.x_min
+        if ch.y_min is not None:
+            chart.y_axis.scaling.min = ch.y_min
+        for k, s in enumerate(ch.series):
+            cx, cy = column_index_from_string(s.x_col), column_index_from_string(s.y_col)
+            r0 = s.first_row or spec.header_row + 1
+            n = s.rows if s.rows is not None else 0
+            if s.rows is None:
+                while _is_number(ws.cell(r0 + n, cx).value):
+                    n += 1
+            if n == 0:
+                if k == 0:
+                    break
+                continue
+            xs = Reference(ws, min_col=cx, min_row=r0, max_row=r0 + n - 1)
+            ys = Reference(ws, min_col=cy, min_row=r0, max_row=r0 + n - 1)
+            ser = Series(ys, xs, title=_cell_text(ws, s.name))
+            ser.smooth = False
+            color = _SERIES_COLORS[k % len(_SERIES_COLORS)]
+            ser.marker.symbol, ser.marker.size = ("circle", 5) if s.lines else ("diamond", 10)
+            ser.marker.graphicalProperties = GraphicalProperties(solidFill=color)
+            ser.marker.graphicalProperties.line.solidFill = color
+            if s.lines:
+                ser.graphicalProperties.line.solidFill = color
+                ser.graphicalProperties.line.width = 28575  # 2.25 pt (EMU)
+            else:
+                ser.graphicalProperties.line.noFill = True
+            chart.series.append(ser)
+        if not chart.series:
+            continue
+        chart.width, chart.height = ch.width_cm, ch.height_cm
+        ws.add_chart(chart, ch.anchor)

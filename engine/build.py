@@ -120,6 +120,17 @@ def _input_sheet(book: BookSpec) -> None:
         s.put("E" + row, f.source, "note")
     s.put("A52", "Inputs are blue on yellow; outputs green; check values grey; formulas purple. "
                  "Each input cell has a defined name (see its comment).", "note")
+    s.put("A54", "STUDIES: 'tripfuel recalc' writes the sheets PayloadRange and DragStudy when switched on "
+                 "(docs/STUDIES.md)", "section")
+    for ref, text in (("A55", "study setting"), ("C55", "value"), ("D55", "unit"), ("E55", "what")):
+        s.put(ref, text, "header")
+    for f in layout.STUDY_FIELDS:
+        row = f.cell[1:]
+        s.put("A" + row, f.label, "label")
+        s.put(f.cell, f.default, "input", comment=f"{f.name}: {f.label} ({f.unit or 'text'})"
+              + (f"; one of: {', '.join(f.choices)}" if f.choices else ""))
+        s.put("D" + row, f.unit, "unit")
+        s.put("E" + row, f.source, "note")
     s.widths.update({"A": 22, "B": 11, "C": 11, "D": 11, "E": 11, "F": 13, "G": 24, "H": 10, "I": 11, "J": 11})
 
 

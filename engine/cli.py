@@ -204,11 +204,34 @@ def main(argv=None) -> int:
             print(f"warning: {w}", file=sys.stderr)
         return int(rc or 0)
     except TripfuelError as exc:
-        print(f"tripfuel {args.command}: {exc}", file=sys.stderr)
+        print(f"tripfuel {args.command}: {_one_line(exc)}", file=sys.stderr)
         return exc.exit_code
     except (OutOfTable, ValueError) as exc:
-        print(f"tripfuel {args.command}: {exc}", file=sys.stderr)
+        print(f"tripfuel {args.command}: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): stop quietly, as a shell tool does
+        import os
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 141
+    except KeyboardInterrupt:
+        print(f"tripfuel {args.command}: interrupted; a workbook being written is either unchanged or "
+              f"completely written", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug: still one line, never a traceback (TRIPFUEL_DEBUG=1 shows it)
+        import os
+        if os.environ.get("TRIPFUEL_DEBUG"):
+            raise
+        print(f"tripfuel {args.command}: internal error ({type(exc).__name__}: {_one_line(exc)}); "
+              f"please report it with the workbook (TRIPFUEL_DEBUG=1 shows the details)", file=sys.stderr)
+        return 1
+
+
+def _one_line(exc) -> str:
+    """The message of ``exc`` on one line."""
+    return " ".join(str(exc).split()) or type(exc).__name__
 
 
 if __name__ == "__main__":

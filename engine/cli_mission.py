@@ -46,6 +46,7 @@ def cmd_solve(args):
 def compare_rows(workbook=None) -> list[dict]:
     """The six sample figures 3.5-3.10: given, thesis, ours, difference, run times."""
     m = model.load(workbook)
+    run.prepare()
     rows = []
     for s in run.thesis_samples():
         inp = run.sample_inputs(m.inputs, s)
@@ -85,7 +86,7 @@ def cmd_compare(args):
     for r in rows:
         print(f"\nFigure {r['figure']}  given: {r['given']}  -> solved for {names[r['solved_for']]}; "
               f"{'converged' if r['converged'] else 'NOT converged'} in {r['iterations']} iterations; "
-              f"run time {r['run_time_s'] * 1000:.0f} ms (thesis {r['thesis_run_time_s'] / 60:.0f} min "
+              f"run time {r['run_time_s'] * 1000:.0f} ms (thesis {r['thesis_run_time_s'] // 60:.0f} min "
               f"{r['thesis_run_time_s'] % 60:02.0f} s)")
         print(f"  {'':20s}{'thesis':>11s}{'ours':>11s}{'diff':>10s}{'diff %':>9s}")
         for k, q in r["quantities"].items():

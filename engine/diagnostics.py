@@ -39,6 +39,18 @@ class Collector:
         if (side == "low" and value < e.extreme) or (side == "high" and value > e.extreme):
             e.extreme, e.message = value, message
 
+    def repeat(self, key, value: float) -> bool:
+        """Count a repeat of a known warning whose value is not more extreme than the one kept, and
+        return True; False if it needs its message (a new kind, or a new extreme: call add)."""
+        e = self.entries.get(key)
+        if e is None:
+            return False
+        side = key[-1] if isinstance(key, tuple) else None
+        if (side == "low" and value < e.extreme) or (side == "high" and value > e.extreme):
+            return False   # a new extreme: add() keeps its message
+        e.count += 1
+        return True
+
     def short_messages(self) -> list[str]:
         """One short line per warning kind, for the workbook's warnings cell."""
         out = []
@@ -61,6 +73,13 @@ class Collector:
 _current: ContextVar[Collector | None] = ContextVar("tripfuel_warnings", default=None)
 
 
+def repeated(key, value: float) -> bool:
+    """True if the running collector counted this as a repeat of a warning it keeps (see
+    Collector.repeat): the caller need not build the message.  False: call :func:`warn`."""
+    c = _current.get()
+    return type(c) is Collector and c.repeat(key, value)
+
+
 def warn(key, message: str, value: float = 0.0) -> None:
     """Report a warning to the collector of the running calculation.
 
@@ -71,6 +90,45 @@ def warn(key, message: str, value: float = 0.0) -> None:
         c.add(key, message, value)
     else:
         warnings.warn(message, TableWarning, stacklevel=3)
+
+
+class _Recorder:
+    """Passes each warning on to the enclosing collector (or :mod:`warnings`) and keeps a copy."""
+
+    def __init__(self, outer):
+        self.outer, self.events = outer, []
+
+    def add(self, key, message: str, value: float) -> None:
+        self.events.append((key, message, value))
+        if self.outer is not None:
+            self.outer.add(key, message, value)
+        else:
+            warnings.warn(message, TableWarning, stacklevel=4)
+
+
+@contextmanager
+def recording():
+    """The warnings raised inside the block, as a list of ``(key, message, value)``, still reported
+    as usual.  A cache of look-ups keeps them and :func:`replay` reports them again on a hit, so
+    that a cached value warns exactly as a computed one (same lines, same look-up counts)."""
+    r = _Recorder(_current.get())
+    token = _current.set(r)
+    try:
+        yield r.events
+    finally:
+        _current.reset(token)
+
+
+def replay(events) -> None:
+    """Report recorded warnings again (see :func:`recording`)."""
+    c = _current.get()
+    if c is None:
+        for key, message, value in events:
+            warnings.warn(message, TableWarning, stacklevel=3)
+        return
+    add = c.add
+    for key, message, value in events:
+        add(key, message, value)
 
 
 @contextmanager

@@ -23,7 +23,10 @@ class FlightError(TripfuelError):
 class ConvergenceError(FlightError):
     """An iteration that did not meet its tolerance within its cap; no answer is written."""
 
-    def __init__(self, solver: str, unknown: str, tolerance: str, cap: int, residual: str):
+    def __init__(self, solver: str, unknown: str, tolerance: str, cap: int, residual: str,
+                 cap_ref: str = "max_iterations"):
         self.solver, self.unknown, self.tolerance, self.cap, self.residual = solver, unknown, tolerance, cap, residual
-        super().__init__(f"{solver}: {unknown} did not converge to {tolerance} within {cap} iterations "
-                         f"(last residual {residual}); no answer written")
+        self.cap_ref = cap_ref
+        super().__init__(f"{cap_ref}: {solver}: {unknown} did not converge to {tolerance} within {cap} "
+                         f"iteration{'' if cap == 1 else 's'} (last residual {residual}); no answer written; "
+                         f"raise the iteration cap ({cap_ref}) or loosen the ERRORS tolerances")

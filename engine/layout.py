@@ -26,8 +26,11 @@ class Field:
     """One named cell.
 
     kind: ``number`` (a finite number), ``unknown`` (a number, 0 or blank = unknown, Table 3.1),
-    ``choice`` (one of ``choices``), ``output`` (written by the engine).
+    ``choice`` (one of ``choices``), ``text`` (free text, checked where it is used), ``output``
+    (written by the engine).
     ``lo``/``hi`` bound a valid number (inclusive); ``positive`` requires > 0.
+    ``optional``: a workbook built before the field existed (its defined name missing) reads the
+    default instead of failing.
     """
 
     name: str
@@ -43,6 +46,7 @@ class Field:
     choices: tuple = ()
     source: str = ""
     sheet: str = INPUT_SHEET
+    optional: bool = False
 
     @property
     def ref(self) -> str:
@@ -174,9 +178,98 @@ ASSUMPTION_FIELDS = (
               "climb or idle thrust"),
 )
 
-INPUT_FIELDS = MISSION_FIELDS + WEIGHT_FIELDS + UNKNOWN_FIELDS + ASSUMPTION_FIELDS
+# The STUDIES block (below the Assumptions): switches of the study sheets that `tripfuel recalc`
+# writes (docs/STUDIES.md).  Optional: a workbook built before them reads the defaults (off).
+STUDY_SWITCH = ("yes", "no")
+DRAG_STUDY_DELTAS_DEFAULT = "-5,-2,-1,0,1,2,5"
+STUDY_FIELDS = (
+    _f("payload_range_on", "C56", "payload-range diagram: write the PayloadRange sheet", "", "no",
+       kind="choice", choices=STUDY_SWITCH, optional=True,
+       source="MTOW, max. payload and max. fuel limits with the reserves above; corners = Figures 3.8, 3.6, 3.7"),
+    _f("payload_range_points", "C57", "payload-range diagram: number of points (corners included)", "-", 21,
+       positive=True, integer=True, lo=4, hi=401, optional=True,
+       source="spread over the three legs by their range; the first point is the shortest feasible range"),
+    _f("drag_study_on", "C58", "drag study: write the DragStudy sheet", "", "no",
+       kind="choice", choices=STUDY_SWITCH, optional=True,
+       source="the mission of the INPUT column with drag_factor x (1 + change/100)"),
+    _f("drag_study_deltas", "C59", "drag study: drag changes, comma-separated", "%", DRAG_STUDY_DELTAS_DEFAULT,
+       kind="text", optional=True,
+       source="each between -50 and +100 %; scales CD of climb, cruise, descent, diversion and hold"),
+)
+
+INPUT_FIELDS = MISSION_FIELDS + WEIGHT_FIELDS + UNKNOWN_FIELDS + ASSUMPTION_FIELDS + STUDY_FIELDS
 ALL_FIELDS = INPUT_FIELDS + OUTPUT_FIELDS
 FIELD_BY_NAME = {f.name: f for f in ALL_FIELDS}
+
+
+# --------------------------------------------------------------------------------------------
+# Study sheets: written by `tripfuel recalc` when their switch is "yes" (docs/STUDIES.md)
+# --------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ChartSeries:
+    """One series of a native chart: x and y values in columns ``x_col``/``y_col`` of the sheet.
+
+    The values run from ``first_row`` (default: the row below the sheet's header row) down to the
+    first blank x cell, or over ``rows`` rows when given.  ``lines``: lines through the points
+    (else markers only).  ``name``: the legend text; "=E5" takes the text of that cell.
+    """
+
+    name: str
+    x_col: str
+    y_col: str
+    lines: bool = True
+    first_row: int | None = None
+    rows: int | None = None
+
+
+@dataclass(frozen=True)
+class ChartSpec:
+    """A native xlsx scatter chart of a study sheet, anchored at ``anchor`` (size in cm).
+
+    ``x_title``/``y_title``: axis titles with units; "=G5" takes the text of that cell.
+    ``x_min``/``y_min``: fixed lower ends of the axes (None = automatic).
+    """
+
+    title: str
+    x_title: str
+    y_title: str
+    series: tuple
+    anchor: str
+    width_cm: float = 20.0
+    height_cm: float = 11.0
+    x_min: float | None = None
+    y_min: float | None = None
+
+
+@dataclass(frozen=True)
+class StudySheet:
+    """A study sheet: its name, the switch on the Input sheet, the header row of its table, its charts.
+
+    The charts are rebuilt from the sheet's cells on every recalc (openpyxl does not keep the
+    charts of a file it loads), so a sheet written earlier keeps its chart while the study is off.
+    """
+
+    name: str
+    switch: str
+    header_row: int
+    charts: tuple
+
+
+STUDY_HEADER_ROW = 5
+PAYLOAD_RANGE_SHEET = StudySheet(
+    "PayloadRange", "payload_range_on", STUDY_HEADER_ROW,
+    (ChartSpec("Payload-range diagram (MTOW, max. payload, max. fuel; ICAO reserves)", "range (nm)", "payload (lb)",
+               (ChartSeries("tripfuel", "C", "D"),
+                ChartSeries("thesis Figures 3.8, 3.6, 3.7", "L", "M", lines=False, first_row=STUDY_HEADER_ROW + 1,
+                            rows=3)),
+               "J11", x_min=0, y_min=0),))
+DRAG_STUDY_SHEET = StudySheet(
+    "DragStudy", "drag_study_on", STUDY_HEADER_ROW,
+    (ChartSpec("Trip fuel change against drag change", "drag change (%)", "trip fuel change (%)",
+               (ChartSeries("trip fuel change", "A", "E"),), "L3"),
+     ChartSpec("The solved quantity against drag change", "drag change (%)", "=G5",
+               (ChartSeries("=G5", "A", "G"),), "L26")))
+STUDY_SHEETS = (PAYLOAD_RANGE_SHEET, DRAG_STUDY_SHEET)
 
 
 # --------------------------------------------------------------------------------------------

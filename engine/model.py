@@ -29,6 +29,10 @@ class Model:
         return self.refs.get(name, f"--set {name}")
 
 
+# Spreadsheet error values, as openpyxl reads a cell of type error (e.g. a cached #DIV/0!)
+_ERROR_VALUES = ("#NULL!", "#DIV/0!", "#VALUE!", "#REF!", "#NAME?", "#NUM!", "#N/A", "#GETTING_DATA")
+
+
 def _describe(v) -> str:
     return f"'{v}'" if isinstance(v, str) else repr(v)
 
@@ -38,6 +42,10 @@ def coerce(f: layout.Field, v, ref: str):
     what = f"{f.label}"
     if isinstance(v, str) and v.strip() == "":
         v = None
+    if f.kind == "text":  # free text (e.g. drag_study_deltas), checked where it is used
+        if isinstance(v, float) and math.isfinite(v) and v.is_integer():
+            v = int(v)
+        return "" if v is None else str(v).strip()
     if f.kind == "choice":
         if not isinstance(v, str) or v.strip().lower() not in f.choices:
             raise InputError(f"{ref}: {what} is {_describe(v)}; allowed: {', '.join(f.choices)}")
@@ -50,6 +58,8 @@ def coerce(f: layout.Field, v, ref: str):
         raise InputError(f"{ref}: {what} holds a date ({v}); a number in {f.unit} is required")
     if isinstance(v, bool):
         raise InputError(f"{ref}: {what} holds {v}; a number in {f.unit} is required")
+    if isinstance(v, str) and v.strip().upper() in _ERROR_VALUES:
+        raise InputError(f"{ref}: {what} holds the error value {v.strip()}; a number in {f.unit} is required")
     if isinstance(v, str):
         try:
             v = float(v.strip())
@@ -85,6 +95,8 @@ def read_inputs(book, overrides: dict | None = None) -> tuple[dict, dict, dict]:
     for f in layout.INPUT_FIELDS:
         if f.name in overrides:
             raw, ref, formula = overrides.pop(f.name), f"--set {f.name}", None
+        elif f.optional and not book.has_name(f.name):  # a workbook built before the field existed
+            raw, ref, formula = f.default, f"{f.name} (default; not in this workbook)", None
         else:
             raw, ref, formula = book.raw_value(f.name)
         refs[f.name] = ref
@@ -107,10 +119,13 @@ def aircraft_from(tables: dict, inputs: dict) -> Aircraft:
 
 
 def load(path: Path | str | None = None, overrides: dict | None = None) -> Model:
-    """Open, read and validate a workbook (default: workbook/aircraft.xlsx)."""
+    """Open, read and validate a workbook (default: workbook/aircraft.xlsx); ``path`` may be an open Book."""
     from engine.book import Book
-    path = Path(path) if path else layout.DEFAULT_BOOK
-    book = Book(path)
+    if isinstance(path, Book):
+        book, path = path, path.path
+    else:
+        path = Path(path) if path else layout.DEFAULT_BOOK
+        book = Book(path)
     tables = book.read_tables()
     values, refs, forms = read_inputs(book, overrides)
     return Model(path, values, refs, forms, aircraft_from(tables, values), tables)

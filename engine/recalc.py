@@ -44,7 +44,7 @@ def outputs_of(r: run.Run, seconds: float) -> dict:
 def cleared(message: str, seconds: float) -> dict:
     """Every output cleared, the message in status_out."""
     v = {f.name: None for f in layout.OUTPUT_FIELDS}
-    v["status_out"] = f"ERROR: {message}"
+    v["status_out"] = f"ERROR: {' '.join(message.split())}"
     v["runtime_out"] = round(seconds, 3)
     return v
 
@@ -58,23 +58,26 @@ def recalc(path: Path, out: Path | None = None, force: bool = False, quiet: bool
         if bookio.lock_file(p).exists() and not force:
             raise InputError(f"{p}: the file is open in LibreOffice ({bookio.lock_file(p).name} exists); close it "
                              f"first, or use --force; nothing was written")
+    for folder in {path.parent, target.parent}:
+        bookio.clean_stale_temps(folder)   # left over from a killed run
+    bk = bookio.Book(path)   # an unreadable file is an InputError: there is nothing to write into
     try:
-        m = model.load(path)
+        m = model.load(bk)
         r = run.solve(m.aircraft, m.inputs, m.refs)
     except TripfuelError as exc:
-        if isinstance(exc, InputError) and not _readable(path):
-            raise
         seconds = time.perf_counter() - t0
         failed = {mc: [[f"(the last run failed: {exc})"]] for mc in layout.MACRO_SHEETS}
-        bookio.write_results(path, cleared(str(exc), seconds), failed, out=target, force=force)
+        bookio.write_results(path, cleared(str(exc), seconds), failed, out=target, force=force, book=bk)
         raise
     seconds = time.perf_counter() - t0
     values = outputs_of(r, seconds)
     with collecting():  # the logs repeat look-ups of the solve, whose warnings are already reported
         logs = report.step_logs(m.aircraft, m.inputs, r)
-    bookio.write_results(path, values, logs, out=target, force=force)
+    from engine import studies  # the study sheets switched on in the STUDIES block (docs/STUDIES.md)
+    bookio.write_results(path, values, logs, out=target, force=force, studies=studies.workbook_studies(m),
+                         book=bk)
     if not quiet:
-        extra = _result_formulas(target)
+        extra = _result_formulas(bk)
         total = time.perf_counter() - t0
         print(report.summary(m.inputs, r, extra))
         print(f"  wrote {target} (total {total:.2f} s; formula inputs: "
@@ -82,17 +85,11 @@ def recalc(path: Path, out: Path | None = None, force: bool = False, quiet: bool
     return 0
 
 
-def _readable(path: Path) -> bool:
-    try:
-        bookio.Book(path)
-        return True
-    except InputError:
-        return False
-
-
 def _result_formulas(path: Path) -> dict:
-    """The results block's formulas of the outputs, evaluated by ``formulas`` (label -> text)."""
-    b = bookio.Book(path)
+    """The results block's formulas of the outputs, evaluated by ``formulas`` (label -> text).
+
+    ``path``: a workbook file, or a Book already holding the outputs just written."""
+    b = path if isinstance(path, bookio.Book) else bookio.Book(path)
     refs = [(layout.INPUT_SHEET, cell) for cell, *_ in layout.RESULT_FORMULAS]
     vals = b.formula_values(refs)
     out = {}

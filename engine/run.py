@@ -25,8 +25,15 @@ class Run:
     warnings_short: list = field(default_factory=list)   # one short line each, for the workbook cell
 
 
+def prepare() -> None:
+    """Import what a solve needs but the look-up commands do not: scipy's root finder (subcruise,
+    subclides import it lazily; it takes about 0.5 s), so that no solve's run time shows it."""
+    import scipy.optimize  # noqa: F401
+
+
 def solve(aircraft, inputs: dict, refs: dict | None = None, with_check: bool = True) -> Run:
     """Solve the mission (main macro) and run the check macro; collect every warning."""
+    prepare()
     t0 = time.perf_counter()
     with collecting() as w:
         try:

@@ -23,7 +23,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from typing import Sequence
 
-from engine.diagnostics import warn
+from engine.diagnostics import repeated, warn
 
 POLICIES = ("error", "extrapolate")
 
@@ -121,9 +121,21 @@ class Table2D:
                 raise ValueError(f"{key}: row {self.rows[i]:g} must hold a contiguous run of at least two numbers")
             spans.append((idx[0], idx[-1]))
         self.spans = tuple(spans)
+        # The interpolant, built once: each row's valid span of columns and values (the blank
+        # ends cut off), so that a look-up bisects the span alone.  Same arithmetic as before.
+        self._row_cols = tuple(self.cols[j0:j1 + 1] for j0, j1 in spans)
+        self._row_vals = tuple(self.values[i][j0:j1 + 1] for i, (j0, j1) in enumerate(spans))
+        self._last_row = len(self.rows) - 2
+        self._same_span = tuple(a == b for a, b in zip(spans, spans[1:])) + (False,)
+        self._at = {}   # row value -> _rows_at(row value), for the rows inside the grid
+        self.outside_count = 0   # look-ups outside the grid so far (a caller may skip a repeat of a clean one)
 
     # -- policy -------------------------------------------------------------------------------
     def _outside(self, axis: str, value: float, unit: str, lo: float, hi: float, where: str) -> None:
+        self.outside_count += 1
+        if value == value and self.policy != "error" and repeated((self.key, axis, "low" if value < lo else "high"),
+                                                                  value):
+            return   # a repeat of a warning already kept: counted, its message not needed
         msg = (f"Table {self.key} ({self.title}): {axis} {_fmt(value)} {unit} outside the range "
                f"{_fmt(lo)}-{_fmt(hi)} {unit}{where}")
         if value != value or self.policy == "error":
@@ -131,33 +143,80 @@ class Table2D:
         warn((self.key, axis, "low" if value < lo else "high"), msg + ", extrapolated linearly", value)
 
     def _along_row(self, i: int, c: float) -> float:
-        j0, j1 = self.spans[i]
-        cols, row = self.cols, self.values[i]
-        if not (cols[j0] <= c <= cols[j1]):
-            where = "" if (j0 == 0 and j1 == len(cols) - 1) else f" given at {self.row_name} {_fmt(self.rows[i])} {self.row_unit}"
-            self._outside(self.col_name, c, self.col_unit, cols[j0], cols[j1], where)
-        j = _interval(cols, j0, j1, c)
-        c1, c2 = cols[j], cols[j + 1]
+        cs, vs = self._row_cols[i], self._row_vals[i]
+        if not (cs[0] <= c <= cs[-1]):
+            j0, j1 = self.spans[i]
+            where = "" if (j0 == 0 and j1 == len(self.cols) - 1) else f" given at {self.row_name} {_fmt(self.rows[i])} {self.row_unit}"
+            self._outside(self.col_name, c, self.col_unit, cs[0], cs[-1], where)
+        j = bisect_right(cs, c) - 1   # clamped to the end intervals (_interval)
+        if j < 0:
+            j = 0
+        else:
+            last = len(cs) - 2
+            if j > last:
+                j = last
+        c1 = cs[j]
         if c == c1:
-            return row[j]
+            return vs[j]
+        c2 = cs[j + 1]
         if c == c2:  # the last node of the span: exact (a + (b - a) * 1 need not round to b)
-            return row[j + 1]
-        return row[j] + (row[j + 1] - row[j]) * (c - c1) / (c2 - c1)
+            return vs[j + 1]
+        y1 = vs[j]
+        return y1 + (vs[j + 1] - y1) * (c - c1) / (c2 - c1)
 
-    def __call__(self, r: float, c: float) -> float:
-        """Bilinear interpolation at row value ``r`` and column value ``c``."""
+    def _rows_at(self, r: float) -> tuple:
+        """(i, r - r1, r2 - r1) of the rows bracketing ``r``; (i, None, None) at the row r_i itself."""
         rows = self.rows
         if not (rows[0] <= r <= rows[-1]):
             self._outside(self.row_name, r, self.row_unit, rows[0], rows[-1], "")
-        i = _interval(rows, 0, len(rows) - 1, r)
-        r1, r2 = rows[i], rows[i + 1]
+        i = bisect_right(rows, r) - 1   # clamped to the end intervals (_interval)
+        if i < 0:
+            i = 0
+        elif i > self._last_row:
+            i = self._last_row
+        r1 = rows[i]
         if r == r1:
-            return self._along_row(i, c)
+            return i, None, None
+        r2 = rows[i + 1]
         if r == r2:
-            return self._along_row(i + 1, c)
-        v1 = self._along_row(i, c)
-        v2 = self._along_row(i + 1, c)
-        return v1 + (v2 - v1) * (r - r1) / (r2 - r1)
+            return i + 1, None, None
+        return i, r - r1, r2 - r1
+
+    def __call__(self, r: float, c: float) -> float:
+        """Bilinear interpolation at row value ``r`` and column value ``c``."""
+        at = self._at.get(r)
+        if at is None:
+            at = self._rows_at(r)
+            if self.rows[0] <= r <= self.rows[-1] and len(self._at) < 4096:
+                self._at[r] = at   # inside the grid: no warning to repeat
+        i, dr, span = at
+        if dr is None:
+            return self._along_row(i, c)
+        cs = self._row_cols[i]
+        if self._same_span[i] and cs[0] <= c <= cs[-1]:
+            # both rows span the same columns and c lies inside: one bisection serves both rows;
+            # each row's value is computed exactly as _along_row computes it
+            j = bisect_right(cs, c) - 1
+            last = len(cs) - 2
+            if j > last:
+                j = last
+            va, vb = self._row_vals[i], self._row_vals[i + 1]
+            c1 = cs[j]
+            if c == c1:
+                v1, v2 = va[j], vb[j]
+            else:
+                c2 = cs[j + 1]
+                if c == c2:
+                    v1, v2 = va[j + 1], vb[j + 1]
+                else:
+                    dc, w = c - c1, c2 - c1
+                    y1, y2 = va[j], vb[j]
+                    v1 = y1 + (va[j + 1] - y1) * dc / w
+                    v2 = y2 + (vb[j + 1] - y2) * dc / w
+        else:
+            v1 = self._along_row(i, c)
+            v2 = self._along_row(i + 1, c)
+        return v1 + (v2 - v1) * dr / span
 
     def node(self, i: int, j: int) -> float | None:
         """The printed value at row index ``i`` and column index ``j`` (None where blank)."""

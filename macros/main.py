@@ -75,15 +75,19 @@ def solve(aircraft, inp: dict, refs: dict | None = None) -> MissionResult:
         P, kind = 0.0, "fuel_payload"
     if kind == "fuel_brw":
         P = B + taxi - oew - F
+        ctx.payload_given_by = "brw_in"
         if P < 0:
             raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb with fuel {F:.0f} lb implies a "
                              f"negative payload ({P:.0f} lb); the brake release weight must be at least "
                              f"OEW + fuel - taxi = {oew + F - taxi:.0f} lb")
     if kind == "brw_payload":
         F = B + taxi - oew - P
+        ctx.fuel_given_by = "brw_in"
         if F <= taxi:
             raise InputError(f"{ctx.ref('brw_in')}: brake release weight {B:.0f} lb with payload {P:.0f} lb leaves "
-                             f"fuel {F:.0f} lb, not more than the taxi fuel {taxi:.0f} lb")
+                             f"fuel {F:.0f} lb, not more than the taxi fuel {taxi:.0f} lb (the zero fuel weight "
+                             f"OEW + payload is {oew + P:.0f} lb); the brake release weight must exceed "
+                             f"OEW + payload = {oew + P:.0f} lb")
     if kind in ("fuel_payload", "fuel_brw", "brw_payload"):
         ctx.check_limits(fuel=F, payload=P)
         res = ctx.range_from(F, P)
@@ -136,4 +140,5 @@ def _payload_from(ctx: "mission.Context", fuel: float, range_nm: float) -> Missi
                 fa *= 0.5
             side = 1
         b, fb = x, fx
-    raise ConvergenceError("main (payload)", "payload", f"{tol_nm:g} nm", cap, f"{fx:.4f} nm")
+    raise ConvergenceError("main (payload)", "payload", f"{tol_nm:g} nm", cap, f"{fx:.4f} nm",
+                           ctx.ref("max_iterations"))

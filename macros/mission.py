@@ -13,6 +13,12 @@ from macros import subclides, subtakeoff
 from macros.subclides import Schedule
 from macros.subcruise import WeightLimit, subcruise
 
+# The Input cells that set each leg (its altitude and speed): a leg's error names them.
+LEG_CELLS = {"take-off": ("fuel_in", "payload_in", "brw_in"), "climb": ("cruise_alt_ft", "climb_mach"),
+             "cruise": ("cruise_alt_ft", "cruise_mach"), "descent": ("cruise_alt_ft", "descent_mach"),
+             "overshoot": ("overshoot_method",), "diversion climb": ("div_alt_ft", "div_climb_mach"),
+             "diversion cruise": ("div_alt_ft", "div_mach"), "diversion descent": ("div_alt_ft", "div_descent_mach"),
+             "hold": ("hold_alt_ft", "hold_time_min")}
 FIRST_CLIMB_GUESS_NM = 27.0  # the thesis's first guess of the climb distance (ERRATA: flowchart C.1/C.2)
 TRIP = ("taxi", "take-off", "climb", "cruise", "descent", "approach")
 
@@ -73,6 +79,8 @@ class Context:
         self.cap = i["max_iterations"]
         self.guess_nm = {"diversion climb": FIRST_CLIMB_GUESS_NM, "climb": FIRST_CLIMB_GUESS_NM}
         self.tol_nm = 0.01 * i["range_err_nm"]
+        self.fuel_given_by = "fuel_in"   # the cell the fuel comes from (brw_in for brake release weight + payload)
+        self.payload_given_by = "payload_in"   # likewise the payload's (brw_in for fuel + brake release weight)
 
     def ref(self, name):
         return self.refs.get(name, name)
@@ -88,39 +96,51 @@ class Context:
         hold = i["hold_alt_ft"]
         for name in ("cruise_alt_ft", "div_alt_ft"):
             if i[name] <= hold:
-                raise InputError(f"{self.ref(name)}: altitude {i[name]:g} ft must be above the 1500 ft of the "
-                                 f"take-off tables and the hold altitude {hold:g} ft")
+                what = "cruise altitude" if name == "cruise_alt_ft" else "diversion cruise altitude"
+                raise InputError(f"{self.ref(name)}: {what} {i[name]:g} ft must be above the 1500 ft of the "
+                                 f"take-off tables and the hold altitude {hold:g} ft ({self.ref('hold_alt_ft')})")
 
     def check_limits(self, fuel=None, payload=None) -> None:
         i = self.inp
         if payload is not None and payload > i["max_payload"]:
-            raise InputError(f"{self.ref('payload_in')}: payload {payload:.0f} lb exceeds max payload "
+            src = "" if self.payload_given_by == "payload_in" else " (brake release weight - OEW - fuel + taxi)"
+            raise InputError(f"{self.ref(self.payload_given_by)}: payload {payload:.0f} lb{src} exceeds max payload "
                              f"{i['max_payload']:.0f} lb")
         if fuel is not None:
             if fuel > i["max_fuel"]:
-                raise InputError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb exceeds max fuel weight {i['max_fuel']:.0f} lb")
+                raise InputError(f"{self.ref(self.fuel_given_by)}: fuel {fuel:.0f} lb exceeds max fuel weight "
+                                 f"{i['max_fuel']:.0f} lb")
             if fuel <= i["taxi_fuel_lb"]:
-                raise InputError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb does not exceed the taxi fuel "
+                raise InputError(f"{self.ref(self.fuel_given_by)}: fuel {fuel:.0f} lb does not exceed the taxi fuel "
                                  f"{i['taxi_fuel_lb']:.0f} lb")
         if fuel is not None and payload is not None:
             brw = i["oew"] + payload + fuel - i["taxi_fuel_lb"]
             if brw > i["mtow"] + 0.5:
-                raise InputError(f"{self.ref('brw_in')}: brake release weight {brw:.0f} lb (OEW + payload + fuel - taxi) "
-                                 f"exceeds max. take-off weight {i['mtow']:.0f} lb")
+                cells = ", ".join(dict.fromkeys(self.ref(n) for n in (self.fuel_given_by, self.payload_given_by)))
+                raise InputError(f"{cells}: fuel {fuel:.0f} lb and payload {payload:.0f} lb give a brake release "
+                                 f"weight of {brw:.0f} lb (OEW + payload + fuel - taxi), above max. take-off weight "
+                                 f"{i['mtow']:.0f} lb; allowed: fuel + payload at most "
+                                 f"{i['mtow'] - i['oew'] + i['taxi_fuel_lb']:.0f} lb")
 
     # -- legs ---------------------------------------------------------------------------------
     def _leg(self, what, func, *a, **kw):
-        """Run one leg's macro; any failure becomes a FlightError that names the leg."""
+        """Run one leg's macro; any failure becomes a FlightError that names the leg and its cells."""
         try:
             return func(*a, **kw)
         except WeightLimit:
             raise
-        except (OutOfTable, FlightError, ValueError) as exc:
-            msg = str(exc)
+        except (OutOfTable, FlightError, ValueError, ArithmeticError) as exc:
+            msg = str(exc) or type(exc).__name__
             for kind in ("climb: ", "descent: "):
                 if msg.startswith(kind):
                     msg = msg[len(kind):]
-            raise FlightError(f"{what}: {msg}") from None
+            names = LEG_CELLS.get(what, ())
+            cells = ", ".join(dict.fromkeys(self.ref(n) for n in names))
+            hint = {"climb": "; lower the cruise altitude or the weight",
+                    "diversion climb": "; lower the diversion altitude or the weight"}.get(what, "")
+            if isinstance(exc, OutOfTable):
+                hint = "; change the leg's altitude or Mach, or the table's out-of-table policy (cell B4 of its sheet)"
+            raise FlightError(f"{cells + ': ' if cells else ''}{what}: {msg}{hint}") from None
 
     def clides(self, what, kind, sched, w, h1, h2, step):
         """subclides for a leg; the top Mach (for level speed changes) is the leg's cruise Mach."""
@@ -146,7 +166,7 @@ class Context:
         self.iterations += 1
         count[0] += 1
         if count[0] > self.cap:
-            raise ConvergenceError(solver, unknown, tol, self.cap, residual)
+            raise ConvergenceError(solver, unknown, tol, self.cap, residual, self.ref("max_iterations"))
 
     # -- reserves, backwards from the touch-down at the alternate (C.1) ----------------------
     def reserves_backward(self, w_touchdown: float):
@@ -223,7 +243,8 @@ class Context:
             if abs(g) <= 1e-4 * i["contingency_err_pct"] * res.trip_fuel_lb:
                 if abs(res.contingency_pct - i["contingency_in"]) > i["contingency_err_pct"]:
                     raise ConvergenceError("main", "contingency fuel", f"{i['contingency_err_pct']:g} %", self.cap,
-                                           f"{res.contingency_pct - i['contingency_in']:.3f} %")
+                                           f"{res.contingency_pct - i['contingency_in']:.3f} %",
+                                           self.ref("max_iterations"))
                 res.iterations = self.iterations
                 return res
             if prev is None or g == prev[1]:
@@ -243,8 +264,10 @@ class Context:
             res_legs, w_land, div_nm = self.reserves_backward(w_td)
             app, desc = self._descent_back(w_land)
             if desc.w2_lb >= climb.w2_lb:
-                raise FlightError(f"{self.ref('fuel_in')}: fuel {fuel:.0f} lb does not cover the climb, descent and "
-                                  f"reserves at payload {payload:.0f} lb: no range is left for the cruise")
+                src = "" if self.fuel_given_by == "fuel_in" else " (brake release weight - OEW - payload + taxi)"
+                raise FlightError(f"{self.ref(self.fuel_given_by)}: fuel {fuel:.0f} lb{src} does not cover the climb, "
+                                  f"descent and reserves at payload {payload:.0f} lb: no range is left for the cruise; "
+                                  f"give more fuel or less payload")
             cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], climb.w2_lb,
                               w2_lb=desc.w2_lb)
             trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, to.weight_lb, to),

@@ -21,12 +21,12 @@
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
-from scipy.optimize import brentq
-
 from engine import aero, airspeed, isa
+from engine.diagnostics import recording, replay
 from engine.errors import FlightError
 from macros import subcd, subfuel, subidlefnd
 
@@ -34,6 +34,7 @@ SPEED_CHANGE_ALT_FT = 10000.0   # CAS1 below, CAS2 above (ch. 2.5.4)
 ITERATIONS = 2                  # the first method's two iterations for the end weight (ch. 3.2.2)
 G_FT_S2 = 32.174                # standard gravity (ft/s²)
 KT_TO_FT_S = 6076.115486 / 3600.0
+_Q, _INF = aero.Q_FACTOR_LB_FT2, math.inf
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,9 @@ class Schedule:
     cas2_kt: float
     mach: float
 
+    # A schedule is frozen, so its speeds and crossovers are kept (per schedule and altitude):
+    # a mission flies the same legs over the same altitude nodes in every iteration.
+    @functools.lru_cache(maxsize=8192)
     def speed(self, alt_ft: float, below_10k: bool) -> tuple[str, float]:
         """(regime 'cas' or 'mach', Mach) at ``alt_ft`` on the side of 10000 ft given."""
         cas = self.cas1_kt if below_10k else self.cas2_kt
@@ -54,6 +58,11 @@ class Schedule:
 
     def crossovers(self, lo_ft: float, hi_ft: float) -> list[float]:
         """Altitudes in (lo, hi) where CAS1 or CAS2 reaches the Mach limit."""
+        return list(self._crossovers(lo_ft, hi_ft))
+
+    @functools.lru_cache(maxsize=1024)
+    def _crossovers(self, lo_ft: float, hi_ft: float) -> tuple[float, ...]:
+        from scipy.optimize import brentq   # imported on first use: scipy takes ~0.4 s to import
         out = []
         for cas, a, b in ((self.cas1_kt, lo_ft, min(hi_ft, SPEED_CHANGE_ALT_FT)),
                           (self.cas2_kt, max(lo_ft, SPEED_CHANGE_ALT_FT), hi_ft)):
@@ -63,10 +72,10 @@ class Schedule:
             fa, fb = f(a), f(b)
             if fa < 0 < fb:
                 out.append(brentq(f, a, b, xtol=1e-6))
-        return out
+        return tuple(out)
 
 
-@dataclass
+@dataclass(slots=True)
 class ClimbPoint:
     """The state at one altitude of a climb or descent (one line of the step log)."""
 
@@ -87,31 +96,69 @@ class ClimbPoint:
     roc_ft_min: float        # dh/dt (negative in a descent)
 
 
-def point(aircraft, kind: str, alt_ft: float, regime: str, mach: float, weight_lb: float) -> ClimbPoint:
+def _state(aircraft, kind: str, alt_ft: float, regime: str, mach: float):
+    """What a point owes to its altitude, Mach and regime alone - thrust, corrected and actual fuel
+    flow, acceleration factor, TAS, CAS - computed once per aircraft (aircraft.memo) and reused
+    for every weight, iteration and mission; its table warnings are replayed on each reuse."""
+    memo = aircraft.memo
+    key = ("clides", kind, alt_ft, regime, mach)
+    with recording() as events:
+        if kind == "climb":
+            fn = subidlefnd.max_climb_fn_delta_lb(aircraft, alt_ft, mach)
+            cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
+            ff = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * aircraft.n_engines
+        else:
+            fn = subidlefnd.idle_fn_delta_lb(aircraft, alt_ft, mach)
+            cff = subidlefnd.idle_cff_lb_hr(aircraft, alt_ft, mach)
+            ff = subidlefnd.idle_fuel_flow_lb_hr(aircraft, alt_ft, mach) * aircraft.n_engines
+        facc = aero.acceleration_factor(mach, alt_ft, regime)
+        tas = airspeed.tas_from_mach(mach, alt_ft)
+        cas = airspeed.cas_from_mach(mach, alt_ft)
+    st = (isa.delta(alt_ft), fn, cff, ff, facc, tas, cas, tuple(events))
+    if len(memo) > aircraft.MEMO_MAX:
+        memo.clear()
+    memo[key] = st
+    return st
+
+
+def _roc(aircraft, kind: str, alt_ft: float, regime: str, mach: float, weight_lb: float, st=None) -> tuple:
+    """(W/δ, CL, CD, _state, rate of climb) at one altitude and weight, as :func:`point` has them;
+    ``st``: the _state of this altitude, Mach and regime if the caller has it.
+
+    Eqs. 2.4-4 and 2.5-11 as engine.aero writes them (the same operations); a value outside their
+    domain goes to engine.aero, which says what is wrong (the checks run in point's order)."""
+    if st is None:
+        st = aircraft.memo.get(("clides", kind, alt_ft, regime, mach))
+    w_delta = weight_lb / (isa.delta(alt_ft) if st is None else st[0])
+    S = aircraft.wing_area_ft2
+    if 0.0 <= w_delta < _INF and 0.0 < mach < _INF and 0.0 < S < _INF:
+        cl = w_delta / (_Q * mach * mach * S)
+    else:
+        cl = aero.lift_coefficient(w_delta, mach, S)
+    cd = subcd.cd(aircraft, mach, cl)
+    if not 0.0 <= cd < _INF:
+        aero.drag_delta_lb(cd, mach, S)   # raises
+    if st is None:
+        st = _state(aircraft, kind, alt_ft, regime, mach)
+    elif st[7]:
+        replay(st[7])
+    facc, tas = st[4], st[5]
+    tw, dl = aircraft.n_engines * st[1] / w_delta, cd / cl
+    if -_INF < tw < _INF and -_INF < dl < _INF and -1.0 < facc < _INF and 0.0 <= tas < _INF:
+        return w_delta, cl, cd, st, (tw - dl) / (1.0 + facc) * tas * aero.KT_TO_FT_MIN
+    return w_delta, cl, cd, st, aero.rate_of_climb_ft_min(tw, dl, facc, tas)
+
+
+def point(aircraft, kind: str, alt_ft: float, regime: str, mach: float, weight_lb: float, _st=None) -> ClimbPoint:
     """State at one altitude: CL (eq. 2.4-4), CD (subcd), thrust (A.9 or A.10), fuel flow
     (subfuel or A.11, eq. 2.4-6), acceleration factor (eqs. 2.5-14/15), ROC (eq. 2.5-11)."""
-    d = isa.delta(alt_ft)
-    w_delta = weight_lb / d
-    S, n = aircraft.wing_area_ft2, aircraft.n_engines
-    cl = aero.lift_coefficient(w_delta, mach, S)
-    cd = subcd.cd(aircraft, mach, cl)
-    drag = aero.drag_delta_lb(cd, mach, S)
-    if kind == "climb":
-        fn = subidlefnd.max_climb_fn_delta_lb(aircraft, alt_ft, mach)
-        cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
-        ff = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * n
-    else:
-        fn = subidlefnd.idle_fn_delta_lb(aircraft, alt_ft, mach)
-        cff = subidlefnd.idle_cff_lb_hr(aircraft, alt_ft, mach)
-        ff = subidlefnd.idle_fuel_flow_lb_hr(aircraft, alt_ft, mach) * n
-    facc = aero.acceleration_factor(mach, alt_ft, regime)
-    tas = airspeed.tas_from_mach(mach, alt_ft)
-    roc = aero.rate_of_climb_ft_min(n * fn / w_delta, cd / cl, facc, tas)
-    return ClimbPoint(alt_ft, regime, airspeed.cas_from_mach(mach, alt_ft), mach, tas, weight_lb, w_delta,
-                      cl, cd, drag, fn, cff, ff, facc, roc)
+    w_delta, cl, cd, st, roc = _roc(aircraft, kind, alt_ft, regime, mach, weight_lb, _st)
+    _d, fn, cff, ff, facc, tas, cas, _events = st
+    return ClimbPoint(alt_ft, regime, cas, mach, tas, weight_lb, w_delta, cl, cd,
+                      cd * _Q * mach * mach * aircraft.wing_area_ft2, fn, cff, ff, facc, roc)
 
 
-@dataclass
+@dataclass(slots=True)
 class ClimbStep:
     """One altitude step: its two end points (in run order) and what it took (signed)."""
 
@@ -145,6 +192,25 @@ def _nodes(h1: float, h2: float, step_ft: float, breaks: list[float]) -> list[fl
         if min(h1, h2) < b < max(h1, h2) and all(abs(b - x) > 1e-6 for x in nodes):
             nodes.append(b)
     return sorted(nodes, reverse=(sgn < 0))
+
+
+@functools.lru_cache(maxsize=1024)
+def _plan(schedule: Schedule, h1_ft: float, h2_ft: float, step_ft: float) -> tuple:
+    """(nodes, steps) from h1 to h2 (ft): each step (h_a, h_b, below 10000 ft, regime, Mach at
+    h_a, Mach at h_b), kept per schedule and altitudes, as every iteration flies the same nodes.
+
+    Each step lies in one regime: at a CAS/Mach crossover node the Mach is continuous but the
+    acceleration factor is not, so both ends use the step's own regime (taken at its midpoint).
+    """
+    lo, hi = min(h1_ft, h2_ft), max(h1_ft, h2_ft)
+    nodes = _nodes(h1_ft, h2_ft, step_ft, [SPEED_CHANGE_ALT_FT] + schedule.crossovers(lo, hi))
+    out = []
+    for h_a, h_b in zip(nodes, nodes[1:]):
+        below = (h_a + h_b) / 2.0 < SPEED_CHANGE_ALT_FT
+        _reg_a, m_a = schedule.speed(h_a, below)
+        _reg_b, m_b = schedule.speed(h_b, below)
+        out.append((h_a, h_b, below, schedule.speed((h_a + h_b) / 2.0, below)[0], m_a, m_b))
+    return tuple(nodes), tuple(out)
 
 
 def _step_time_min(h_a: float, h_b: float, vv_a: float, vv_b: float) -> float:
@@ -191,11 +257,12 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
         raise ValueError(f"subclides: step size {step_ft} ft must be greater than 0")
     forward = (h2_ft > h1_ft) if kind == "climb" else (h2_ft < h1_ft)
     lo, hi = min(h1_ft, h2_ft), max(h1_ft, h2_ft)
-    nodes = _nodes(h1_ft, h2_ft, step_ft, [SPEED_CHANGE_ALT_FT] + schedule.crossovers(lo, hi))
+    nodes, plan = _plan(schedule, h1_ft, h2_ft, step_ft)
     time_sign = 1.0 if forward else -1.0
     level = getattr(aircraft, "speed_change", "instant") == "level"
     w = w1_lb
     steps, t_sum, d_sum = [], 0.0, 0.0
+    pb_clean = False
 
     def change(alt, a, b):
         nonlocal w, t_sum, d_sum
@@ -206,27 +273,37 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
 
     top = ("mach", top_mach) if (level and top_mach is not None) else None
     prev = None
-    for h_a, h_b in zip(nodes, nodes[1:]):
-        below = (h_a + h_b) / 2.0 < SPEED_CHANGE_ALT_FT
-        reg_a, m_a = schedule.speed(h_a, below)
-        reg_b, m_b = schedule.speed(h_b, below)
-        # Each step lies in one regime: at a CAS/Mach crossover node the Mach is continuous but the
-        # acceleration factor is not, so both ends use the step's own regime (taken at its midpoint).
-        reg_a = reg_b = schedule.speed((h_a + h_b) / 2.0, below)[0]
+    polar, memo, climb = aircraft.polar, aircraft.memo, kind == "climb"
+    pb = None
+    for h_a, h_b, below, reg, m_a, m_b in plan:
+        reg_a = reg_b = reg
         if level and prev is not None:
             change(h_a, prev if forward else (reg_a, m_a), (reg_a, m_a) if forward else prev)
         if top is not None and not steps and h_a == hi:
             change(h_a, (reg_a, m_a) if kind == "climb" else top, top if kind == "climb" else (reg_a, m_a))
-        pa = point(aircraft, kind, h_a, reg_a, m_a, w)
-        _check_roc(kind, pa, min_roc_ft_min)
-        w_b = w
-        for _ in range(ITERATIONS):
-            pb = point(aircraft, kind, h_b, reg_b, m_b, w_b)
-            _check_roc(kind, pb, min_roc_ft_min)
-            t = _step_time_min(h_a, h_b, pa.roc_ft_min, pb.roc_ft_min)   # signed: < 0 backwards
-            fuel = (pa.fuel_flow_lb_hr + pb.fuel_flow_lb_hr) / 2.0 * t / 60.0
+        # The start point is the previous step's end point when nothing changed in between (same
+        # altitude, regime, Mach and weight): that point is taken as it is, its table warnings
+        # reported again; unless its drag polar look-up warned, whose warning is not kept.
+        st = memo.get(("clides", kind, h_a, reg_a, m_a)) if pb_clean else None
+        if (st is not None and pb.weight_lb == w and pb.alt_ft == h_a and pb.mach == m_a
+                and pb.regime == reg_a):
+            pa = pb
+            if st[7]:
+                replay(st[7])
+        else:
+            pa = point(aircraft, kind, h_a, reg_a, m_a, w)
+        _check_roc(kind, pa.roc_ft_min, h_a, w, m_a, min_roc_ft_min)
+        w_b, st_b = w, None
+        for _ in range(ITERATIONS):   # the end point's weight (only its ROC and fuel flow are used)
+            _wd, _cl, _cd, st_b, roc_b = _roc(aircraft, kind, h_b, reg_b, m_b, w_b, st_b)
+            if (roc_b < min_roc_ft_min) if climb else (roc_b >= 0.0):
+                _check_roc(kind, roc_b, h_b, w_b, m_b, min_roc_ft_min)
+            t = _step_time_min(h_a, h_b, pa.roc_ft_min, roc_b)   # signed: < 0 backwards
+            fuel = (pa.fuel_flow_lb_hr + st_b[3]) / 2.0 * t / 60.0
             w_b = w - fuel
-        pb = point(aircraft, kind, h_b, reg_b, m_b, w_b)
+        n0 = polar.outside_count
+        pb = point(aircraft, kind, h_b, reg_b, m_b, w_b, st_b)
+        pb_clean = polar.outside_count == n0
         dist = (pa.tas_kt + pb.tas_kt) / 2.0 * t / 60.0
         steps.append(ClimbStep(pa, pb, t, dist, fuel))
         t_sum, d_sum, w = t_sum + t, d_sum + dist, w_b
@@ -238,11 +315,11 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
     return ClimbResult(w1_lb, w, w1_lb - w, t_sum, d_sum, steps)
 
 
-def _check_roc(kind: str, p: ClimbPoint, min_roc: float) -> None:
-    if kind == "climb" and p.roc_ft_min < min_roc:
-        raise FlightError(f"climb: the rate of climb falls to {p.roc_ft_min:.0f} ft/min at {p.alt_ft:.0f} ft "
-                          f"(weight {p.weight_lb:.0f} lb, Mach {p.mach:.3f}), below the minimum {min_roc:g} ft/min: "
+def _check_roc(kind: str, roc: float, alt_ft: float, weight_lb: float, mach: float, min_roc: float) -> None:
+    if kind == "climb" and roc < min_roc:
+        raise FlightError(f"climb: the rate of climb falls to {roc:.0f} ft/min at {alt_ft:.0f} ft "
+                          f"(weight {weight_lb:.0f} lb, Mach {mach:.3f}), below the minimum {min_roc:g} ft/min: "
                           f"that altitude is not reachable at that weight")
-    if kind == "descent" and p.roc_ft_min >= 0:
-        raise FlightError(f"descent: at {p.alt_ft:.0f} ft (weight {p.weight_lb:.0f} lb, Mach {p.mach:.3f}) the "
-                          f"aircraft does not descend on idle thrust (rate {p.roc_ft_min:.0f} ft/min)")
+    if kind == "descent" and roc >= 0:
+        raise FlightError(f"descent: at {alt_ft:.0f} ft (weight {weight_lb:.0f} lb, Mach {mach:.3f}) the "
+                          f"aircraft does not descend on idle thrust (rate {roc:.0f} ft/min)")

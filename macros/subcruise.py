@@ -11,13 +11,13 @@ the weight rises step by step; the results are then negative except the weights 
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-
-from scipy.optimize import brentq
 
 from engine import aero, airspeed, isa
 from macros import subcd, subfuel
 
+_Q, _INF = aero.Q_FACTOR_LB_FT2, math.inf
 MAX_STEPS = 100000  # step cap of one segment (a 10 lb step over 1 000 000 lb)
 
 
@@ -34,7 +34,7 @@ def hold_mach(aircraft, w_delta_lb: float) -> float:
     return aircraft.hold(w_delta_lb, "mach")
 
 
-@dataclass
+@dataclass(slots=True)
 class CruisePoint:
     """The state of level flight at one weight (ch. 3.2.1's list of computed parameters)."""
 
@@ -56,16 +56,46 @@ def point(aircraft, alt_ft: float, mach: float | None, weight_lb: float) -> Crui
 
     ``mach`` None: the hold's A.14 Mach for the current W/δ.
     """
-    d = isa.delta(alt_ft)
-    w_delta = weight_lb / d
-    if mach is None:
+    if mach is None:   # the hold: the Mach follows the weight
+        d = isa.delta(alt_ft)
+        w_delta = weight_lb / d
         mach = hold_mach(aircraft, w_delta)
-    cl = aero.lift_coefficient(w_delta, mach, aircraft.wing_area_ft2)
+        cl = aero.lift_coefficient(w_delta, mach, aircraft.wing_area_ft2)
+        cd = subcd.cd(aircraft, mach, cl)
+        fn = aero.fn_delta_per_engine_lb(cd, mach, aircraft.wing_area_ft2, aircraft.n_engines)
+        cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
+        q = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * aircraft.n_engines
+        tas = airspeed.tas_from_mach(mach, alt_ft)
+        return CruisePoint(weight_lb, mach, tas, w_delta, cl, cd, fn, cff, q, tas / q)
+    # level flight at one altitude and Mach: its ISA terms once per aircraft (aircraft.memo); the
+    # checks run in the same order as without the memo, so an error reads the same
+    memo = aircraft.memo
+    st = memo.get(("cruise", alt_ft, mach))
+    d = isa.delta(alt_ft) if st is None else st[0]
+    w_delta = weight_lb / d
+    S, n = aircraft.wing_area_ft2, aircraft.n_engines
+    # eqs. 2.4-4 and 2.4-5 as engine.aero writes them (the same operations); a value outside
+    # their domain goes to engine.aero, which says what is wrong
+    if 0.0 <= w_delta < _INF and 0.0 < mach < _INF and 0.0 < S < _INF:
+        cl = w_delta / (_Q * mach * mach * S)
+    else:
+        cl = aero.lift_coefficient(w_delta, mach, S)
     cd = subcd.cd(aircraft, mach, cl)
-    fn = aero.fn_delta_per_engine_lb(cd, mach, aircraft.wing_area_ft2, aircraft.n_engines)
+    if 0.0 <= cd < _INF and type(n) is int and n >= 1:
+        fn = cd * _Q * mach * mach * S / n
+    else:
+        fn = aero.fn_delta_per_engine_lb(cd, mach, S, n)
     cff = subfuel.cff_lb_hr(aircraft, alt_ft, mach, fn)
-    q = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * aircraft.n_engines
-    tas = airspeed.tas_from_mach(mach, alt_ft)
+    if st is None or not (0.0 <= cff < math.inf):
+        q = aero.fuel_flow_lb_hr(cff, alt_ft, mach) * aircraft.n_engines
+        tas = airspeed.tas_from_mach(mach, alt_ft)
+        if len(memo) > aircraft.MEMO_MAX:
+            memo.clear()
+        memo[("cruise", alt_ft, mach)] = (d, isa.delta_total(alt_ft, mach),
+                                          isa.theta_total(alt_ft, mach) ** aero.CFF_THETA_EXP, tas)
+    else:
+        _d, d_t, th_t, tas = st
+        q = cff * d_t * th_t * n   # aero.fuel_flow_lb_hr (eq. 2.4-6), same operations
     return CruisePoint(weight_lb, mach, tas, w_delta, cl, cd, fn, cff, q, tas / q)
 
 
@@ -137,6 +167,7 @@ def subcruise(aircraft, alt_ft: float, mach: float | None, step_lb: float, w1_lb
             def excess(x):
                 _p, d_, t_ = _step(aircraft, alt_ft, mach, p, sign * x, hold)
                 return (d_ if kind == "d" else t_) - remaining
+            from scipy.optimize import brentq   # imported on first use (scipy takes ~0.4 s)
             dw = brentq(excess, 0.0, dw, xtol=1e-9, rtol=1e-12, maxiter=200)
             p1, dd, dt = _step(aircraft, alt_ft, mach, p, sign * dw, hold)
             dist, tim, burnt = dist + dd, tim + dt, burnt + dw

@@ -28,7 +28,8 @@ from __future__ import annotations
 from bisect import bisect_right
 
 from engine.tables import OutOfTable
-from macros.subnewton import newton
+from macros import subnewton
+from macros.subnewton import newton_at
 
 
 def stencil(alts_ft, alt_ft: float) -> tuple[int, ...]:
@@ -43,26 +44,44 @@ def stencil(alts_ft, alt_ft: float) -> tuple[int, ...]:
     return tuple(range(lo, lo + 4))
 
 
-def cff_detail(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> dict:
-    """The corrected fuel flow (lb/hr/engine) with its work: the tables, their values, the result."""
+def _plan(aircraft, alt_ft: float):
+    """The tables used at ``alt_ft`` and the altitude-only terms of the Newton form, once per
+    altitude (aircraft.memo): (tables, their altitudes, their keys, subnewton.terms).  The
+    interpolation is the same cubic (C.9), evaluated with the same operations."""
+    memo = aircraft.memo
+    key = ("cff plan", alt_ft, aircraft.cff_alt_method)
+    plan = memo.get(key)
+    if plan is not None:
+        return plan
     alts = aircraft.cff_alts_ft
     if not (alts[0] <= alt_ft <= alts[-1]):
         raise OutOfTable(f"corrected fuel flow: altitude {alt_ft:.6g} ft outside the tables' range "
                          f"{alts[0]:g}-{alts[-1]:g} ft (Tables A.1-A.8)")
     tables = aircraft.cff_tables
-    for a, t in tables:
+    idx = None
+    for i, (a, _t) in enumerate(tables):
         if a == alt_ft:
-            v = t(mach, fn_delta_lb)
-            return {"alts_ft": (a,), "keys": (t.key,), "values": (v,), "cff_lb_hr": v}
-    if aircraft.cff_alt_method == "linear":
-        k = min(max(bisect_right(alts, alt_ft) - 1, 0), len(alts) - 2)
-        idx = (k, k + 1)
-    else:
-        idx = stencil(alts, alt_ft)
+            idx = (i,)
+            break
+    if idx is None:
+        if aircraft.cff_alt_method == "linear":
+            k = min(max(bisect_right(alts, alt_ft) - 1, 0), len(alts) - 2)
+            idx = (k, k + 1)
+        else:
+            idx = stencil(alts, alt_ft)
     xs = tuple(tables[i][0] for i in idx)
-    ys = tuple(tables[i][1](mach, fn_delta_lb) for i in idx)
-    return {"alts_ft": xs, "keys": tuple(tables[i][1].key for i in idx), "values": ys,
-            "cff_lb_hr": newton(xs, ys, alt_ft)}
+    plan = (tuple(tables[i][1] for i in idx), xs, tuple(tables[i][1].key for i in idx), subnewton.terms(xs, alt_ft))
+    if len(memo) > aircraft.MEMO_MAX:
+        memo.clear()
+    memo[key] = plan
+    return plan
+
+
+def cff_detail(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> dict:
+    """The corrected fuel flow (lb/hr/engine) with its work: the tables, their values, the result."""
+    tabs, xs, keys, terms = _plan(aircraft, alt_ft)
+    ys = tuple(t(mach, fn_delta_lb) for t in tabs)
+    return {"alts_ft": xs, "keys": keys, "values": ys, "cff_lb_hr": newton_at(ys, terms)}
 
 
 def cff_lb_hr(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> float:
@@ -70,4 +89,10 @@ def cff_lb_hr(aircraft, alt_ft: float, mach: float, fn_delta_lb: float) -> float
 
     Tables A.1-A.8, linear within a table (ch. 3.3.2), Newton 4-point across altitude (C.8, C.9).
     """
-    return cff_detail(aircraft, alt_ft, mach, fn_delta_lb)["cff_lb_hr"]
+    plan = aircraft.memo.get(("cff plan", alt_ft, aircraft.cff_alt_method)) or _plan(aircraft, alt_ft)
+    tabs, _xs, _keys, terms = plan
+    if len(tabs) == 4:
+        t0, t1, t2, t3 = tabs
+        return newton_at((t0(mach, fn_delta_lb), t1(mach, fn_delta_lb), t2(mach, fn_delta_lb),
+                          t3(mach, fn_delta_lb)), terms)
+    return newton_at(tuple(t(mach, fn_delta_lb) for t in tabs), terms)

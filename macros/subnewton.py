@@ -36,3 +36,41 @@ def newton(xs, ys, x: float) -> float:
     for i in range(n - 2, -1, -1):
         result = result * (x - xs[i]) + coef[i]
     return result
+
+
+def terms(xs, x: float) -> tuple:
+    """The parts of :func:`newton` that depend on the abscissae alone (here altitudes in ft), for
+    reuse with many ordinates (flowchart C.9): (x - x_i for each i, the divided-difference
+    denominators in the order :func:`divided_differences` uses them)."""
+    n = len(xs)
+    if n < 1:
+        raise ValueError("subnewton needs at least one abscissa")
+    if len(set(xs)) != n:
+        raise ValueError(f"subnewton: abscissae must be distinct, got {list(xs)}")
+    den = tuple(xs[i] - xs[i - k] for k in range(1, n) for i in range(n - 1, k - 1, -1))
+    return tuple(x - xi for xi in xs), den
+
+
+def newton_at(ys, terms_) -> float:
+    """:func:`newton` with its abscissa terms precomputed by :func:`terms`: the same operations in
+    the same order, so the same value to the last bit (C.9).  Units: those of ``ys`` (lb/hr/engine)."""
+    dx, den = terms_
+    n = len(ys)
+    if n == 4:   # the thesis's cubic, unrolled
+        c0, c1, c2, c3 = ys
+        c3 = (c3 - c2) / den[0]
+        c2 = (c2 - c1) / den[1]
+        c1 = (c1 - c0) / den[2]
+        c3 = (c3 - c2) / den[3]
+        c2 = (c2 - c1) / den[4]
+        c3 = (c3 - c2) / den[5]
+        return ((c3 * dx[2] + c2) * dx[1] + c1) * dx[0] + c0
+    coef, m = list(ys), 0
+    for k in range(1, n):
+        for i in range(n - 1, k - 1, -1):
+            coef[i] = (coef[i] - coef[i - 1]) / den[m]
+            m += 1
+    result = coef[-1]
+    for i in range(n - 2, -1, -1):
+        result = result * dx[i] + coef[i]
+    return result

@@ -1,0 +1,279 @@
+"""``make bench``: the run times of tripfuel (issue 8), kept apart from the tests.
+
+Measures medians over repetitions and writes bench/results.json and the generated block of
+docs/PERFORMANCE.md (between the ``bench:begin``/``bench:end`` markers; the rest of that file is
+written by hand).  Keys of results.json:
+
+* solve_range_ms      median of the four range solves (Figures 3.5-3.8) pooled, with_check=False;
+* solve_ms_by_figure  median per figure 3.5-3.10;
+* solve_fuel_ms       Figure 3.9 (payload + range -> fuel);
+* solve_payload_ms    Figure 3.10 (fuel + range -> payload);
+* payload_range_50_s  a 50-point payload-range diagram (engine.studies.payload_range);
+* make_run_s          ``make run BOOK=copy`` end to end as a whole process (a copy of the workbook);
+* batch_10000_s       ``tripfuel batch`` of 10,000 missions with --jobs 2 (the mix: see batch_file).
+
+``--quick`` takes fewer repetitions (a smoke run); ``--only solves`` measures the solves alone
+(to time another checkout: copy this file into its bench/ and run it there).
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import csv
+import datetime as dt
+import io
+import json
+import os
+import platform
+import pstats
+import random
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from engine import layout, model, run  # noqa: E402
+from engine.diagnostics import collecting  # noqa: E402
+
+RESULTS = ROOT / "bench" / "results.json"
+DOC = ROOT / "docs" / "PERFORMANCE.md"
+BEGIN, END = "<!-- bench:begin (written by bench/run.py) -->", "<!-- bench:end -->"
+TARGETS = {"solve_range_ms": 10.0, "solve_fuel_ms": 30.0, "solve_payload_ms": 30.0, "payload_range_50_s": 0.5,
+           "make_run_s": 3.0, "batch_10000_s": 20.0}
+RANGE_FIGS, FUEL_FIG, PAYLOAD_FIG = ("3.5", "3.6", "3.7", "3.8"), "3.9", "3.10"
+BATCH_ROWS, BATCH_JOBS = 10000, 2
+
+
+def _median_ms(func, reps: int, warmup: int = 2) -> tuple[float, list[float]]:
+    for _ in range(warmup):
+        func()
+    ts = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        func()
+        ts.append(1000.0 * (time.perf_counter() - t0))
+    return statistics.median(ts), ts
+
+
+def bench_solves(m, reps: int) -> dict:
+    by_fig, pooled = {}, []
+    for s in run.thesis_samples():
+        inp = run.sample_inputs(m.inputs, s)
+        med, ts = _median_ms(lambda: run.solve(m.aircraft, inp, m.refs, with_check=False), reps)
+        by_fig[s["figure"]] = round(med, 2)
+        if s["figure"] in RANGE_FIGS:
+            pooled += ts
+    return {"solve_range_ms": round(statistics.median(pooled), 2), "solve_fuel_ms": by_fig[FUEL_FIG],
+            "solve_payload_ms": by_fig[PAYLOAD_FIG], "solve_ms_by_figure": by_fig}
+
+
+def bench_payload_range(m, reps: int) -> dict:
+    try:
+        from engine import studies
+        study = studies.payload_range
+    except (ImportError, AttributeError):
+        return {"payload_range_50_s": None, "payload_range_note": "engine.studies.payload_range is missing"}
+
+    def once():
+        with collecting():
+            pts = study(m, points=50)["points"]
+        assert len(pts) == 50
+    med, _ts = _median_ms(once, reps, warmup=1)
+    return {"payload_range_50_s": round(med / 1000.0, 3)}
+
+
+def bench_make_run(reps: int) -> dict:
+    tmp = Path(tempfile.mkdtemp(prefix="tripfuel-bench-"))
+    try:
+        ts = []
+        for _ in range(reps):
+            copy = tmp / "aircraft.xlsx"
+            shutil.copyfile(layout.DEFAULT_BOOK, copy)
+            t0 = time.perf_counter()
+            p = subprocess.run(["make", "-s", "run", f"BOOK={copy}"], cwd=ROOT, capture_output=True, text=True)
+            ts.append(time.perf_counter() - t0)
+            if p.returncode != 0:
+                raise SystemExit(f"bench: make run failed ({p.returncode}): {p.stderr.strip()[-500:]}")
+        return {"make_run_s": round(statistics.median(ts), 3)}
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def batch_missions(n: int, seed: int = 8) -> list[dict]:
+    """A deterministic mix of every Table 3.1 input type within the limits of Figure 3.2: half
+    fuel + payload, the rest fuel + BRW, fuel only, BRW + payload, payload + range and fuel +
+    range (about one in eight is out of reach or out of the limits, reported in its row)."""
+    rnd = random.Random(seed)
+    oew, mtow, taxi, pmax, fmax = 128730.0, 255000.0, 900.0, 56600.0, 77422.0
+    kinds = ["fuel_payload"] * 5 + ["fuel_brw", "fuel_only", "brw_payload", "payload_range", "fuel_range"]
+    rows = []
+    for _ in range(n):
+        kind = rnd.choice(kinds)
+        fuel, pay = rnd.uniform(30000.0, fmax), rnd.uniform(0.0, pmax)
+        r = {"fuel_lb": "", "payload_lb": "", "brw_lb": "", "range_nm": ""}
+        if kind == "fuel_payload":
+            r.update(fuel_lb=f"{fuel:.0f}", payload_lb=f"{min(pay, mtow - oew - fuel + taxi):.0f}")
+        elif kind == "fuel_brw":
+            r.update(fuel_lb=f"{fuel:.0f}", brw_lb=f"{rnd.uniform(oew + fuel - taxi, mtow):.0f}")
+        elif kind == "fuel_only":
+            r.update(fuel_lb=f"{fuel:.0f}")
+        elif kind == "brw_payload":
+            r.update(payload_lb=f"{pay:.0f}", brw_lb=f"{rnd.uniform(oew + pay + 20000.0, mtow):.0f}")
+        elif kind == "payload_range":
+            r.update(payload_lb=f"{pay:.0f}", range_nm=f"{rnd.uniform(500.0, 3000.0):.0f}")
+        else:
+            r.update(fuel_lb=f"{fuel:.0f}", range_nm=f"{rnd.uniform(500.0, 3500.0):.0f}")
+        rows.append(r)
+    return rows
+
+
+def bench_batch(n: int, jobs: int) -> dict:
+    tmp = Path(tempfile.mkdtemp(prefix="tripfuel-bench-"))
+    try:
+        src, out = tmp / "missions.csv", tmp / "results.csv"
+        with open(src, "w", newline="", encoding="utf-8") as fh:
+            w = csv.DictWriter(fh, fieldnames=["fuel_lb", "payload_lb", "brw_lb", "range_nm"])
+            w.writeheader()
+            w.writerows(batch_missions(n))
+        exe = ROOT / ".venv" / "bin" / "tripfuel"
+        cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "engine.cli"]
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd + ["batch", str(src), "-o", str(out), "--jobs", str(jobs), "--json"], cwd=ROOT,
+                           capture_output=True, text=True)
+        sec = time.perf_counter() - t0
+        if p.returncode != 0:
+            raise SystemExit(f"bench: batch failed ({p.returncode}): {p.stderr.strip()[-500:]}")
+        s = json.loads(p.stdout)
+        return {"batch_10000_s": round(sec, 2), "batch_rows": s["rows"], "batch_ok": s["ok"], "batch_jobs": jobs,
+                "batch_file": "bench/run.py batch_missions(): every Table 3.1 input type, half fuel + payload"}
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def profile_text(m, figure: str, top: int = 12) -> str:
+    s = next(x for x in run.thesis_samples() if x["figure"] == figure)
+    inp = run.sample_inputs(m.inputs, s)
+    pr = cProfile.Profile()
+    pr.enable()
+    for _ in range(5):
+        run.solve(m.aircraft, inp, m.refs, with_check=False)
+    pr.disable()
+    buf = io.StringIO()
+    pstats.Stats(pr, stream=buf).strip_dirs().sort_stats("tottime").print_stats(top)
+    lines = [ln for ln in buf.getvalue().splitlines() if ln.strip()]
+    start = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("ncalls"))
+    return "\n".join(lines[start:])
+
+
+def _burn(n: int) -> float:
+    t0 = time.perf_counter()
+    s = 0
+    for i in range(n):
+        s += i * i
+    return time.perf_counter() - t0
+
+
+def parallel_speedup(jobs: int = BATCH_JOBS, n: int = 10_000_000) -> float:
+    """Throughput of ``jobs`` processes of a pure-Python loop relative to one (2.0 = two full cores)."""
+    import concurrent.futures as cf
+    one = min(_burn(n) for _ in range(2))
+    with cf.ProcessPoolExecutor(jobs) as ex:
+        list(ex.map(_burn, [n // 10] * jobs))   # start the workers
+        t0 = time.perf_counter()
+        list(ex.map(_burn, [n] * jobs))
+        many = time.perf_counter() - t0
+    return round(jobs * one / many, 2)
+
+
+def machine() -> dict:
+    return {"nproc": os.cpu_count(), "python": platform.python_version(), "platform": platform.platform(),
+            "date": dt.date.today().isoformat(),
+            "load_avg_1min": round(os.getloadavg()[0], 2) if hasattr(os, "getloadavg") else None,
+            "parallel_speedup_2_processes": parallel_speedup()}
+
+
+def _fmt_s(sec: float) -> str:
+    return f"{int(sec // 60)} min {int(round(sec % 60)):02d} s"
+
+
+def doc_block(res: dict, m) -> str:
+    mc = res["machine"]
+    thesis = {s["figure"]: s["runtime_s"] for s in run.thesis_samples()}
+    by = res["solve_ms_by_figure"]
+    given = {s["figure"]: s["given"] for s in run.thesis_samples()}
+    out = [BEGIN, "",
+           f"Measured {mc['date']} on {mc['nproc']} cores, Python {mc['python']} ({mc['platform']}); "
+           f"1-minute load average at the start {mc['load_avg_1min']}; two processes of a pure-Python loop "
+           f"run {mc['parallel_speedup_2_processes']} times as fast as one (2.0 would be two full cores). "
+           f"Medians; solves without the check macro.",
+           "", "| Figure | given | thesis (Lotus macros, 2000) | tripfuel | speed-up |", "|---|---|---|---|---|"]
+    for fig in ("3.5", "3.6", "3.7", "3.8", "3.9", "3.10"):
+        out.append(f"| {fig} | {given[fig]} | {_fmt_s(thesis[fig])} | {by[fig]:.1f} ms | "
+                   f"{thesis[fig] / (by[fig] / 1000.0):,.0f} x |")
+    out += ["", "| key | measured | target | |", "|---|---|---|---|"]
+    for k, target in TARGETS.items():
+        v = res.get(k)
+        unit = "ms" if k.endswith("_ms") else "s"
+        ok = "" if v is None else ("met" if v <= target else "**missed**")
+        out.append(f"| `{k}` | {'-' if v is None else f'{v:g} {unit}'} | ≤ {target:g} {unit} | {ok} |")
+    out += ["", f"`batch_10000_s`: {res.get('batch_rows')} missions ({res.get('batch_ok')} solved, the rest reported "
+                f"as out of reach or out of the limits), `--jobs {res.get('batch_jobs')}`, whole process including start-up "
+                f"and the workbook read by each worker.",
+            "", "Profile of the payload solve (Figure 3.10, 5 solves, cProfile, by own time):", "", "```",
+            profile_text(m, PAYLOAD_FIG), "```", "", END]
+    return "\n".join(out)
+
+
+def write_doc(block: str) -> None:
+    text = DOC.read_text(encoding="utf-8") if DOC.exists() else f"# Performance\n\n{BEGIN}\n{END}\n"
+    if BEGIN in text and END in text:
+        text = text[:text.index(BEGIN)] + block + text[text.index(END) + len(END):]
+    else:
+        text = text.rstrip("\n") + "\n\n" + block + "\n"
+    DOC.write_text(text, encoding="utf-8")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer repetitions and a 1000-mission batch")
+    ap.add_argument("--only", choices=("solves",), help="measure the solves alone; print JSON; write nothing")
+    args = ap.parse_args(argv)
+    reps = 7 if args.quick else 31
+    t0 = time.perf_counter()
+    m = model.load()
+    res = {"machine": machine()}
+    with collecting():
+        res.update(bench_solves(m, reps))
+    if args.only == "solves":
+        print(json.dumps(res, indent=1))
+        return 0
+    print(f"solves: range {res['solve_range_ms']} ms, fuel {res['solve_fuel_ms']} ms, "
+          f"payload {res['solve_payload_ms']} ms", flush=True)
+    res.update(bench_payload_range(m, 3 if args.quick else 7))
+    print(f"payload-range (50 points): {res['payload_range_50_s']} s", flush=True)
+    res.update(bench_make_run(1 if args.quick else 3))
+    print(f"make run: {res['make_run_s']} s", flush=True)
+    n = 1000 if args.quick else BATCH_ROWS
+    res.update(bench_batch(n, BATCH_JOBS))
+    if args.quick:
+        res["batch_10000_s"] = round(res.pop("batch_10000_s") * BATCH_ROWS / n, 2)
+        res["batch_note"] = f"--quick: {n} missions, scaled to {BATCH_ROWS}"
+    print(f"batch of {n} missions, --jobs {BATCH_JOBS}: {res['batch_10000_s']} s", flush=True)
+    res["targets"] = TARGETS
+    res["missed"] = [k for k, t in TARGETS.items() if res.get(k) is not None and res[k] > t]
+    res["bench_s"] = round(time.perf_counter() - t0, 1)
+    RESULTS.write_text(json.dumps(res, indent=2) + "\n", encoding="utf-8")
+    write_doc(doc_block(res, m))
+    print(f"wrote {RESULTS.relative_to(ROOT)} and {DOC.relative_to(ROOT)} in {res['bench_s']} s"
+          + (f"; missed: {', '.join(res['missed'])}" if res["missed"] else "; every target met"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,42 @@
+"""The ``tripfuel batch`` command: one mission per CSV row (engine.batch, README "Batch")."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+SHOW_FAILED = 5   # failed rows named on stderr
+
+
+def _jobs(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--jobs {text!r} is not a whole number") from None
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"--jobs {text!r} must be at least 1")
+    return v
+
+
+def cmd_batch(args):
+    from engine import batch
+    s = batch.batch(args.input, args.output, args.workbook, args.jobs)
+    failed = s["rows"] - s["ok"]
+    for f in s["failed"][:SHOW_FAILED]:
+        msg, where = f["message"], f"row {f['row']}"
+        print(f"  {msg if msg.startswith(where) else where + ': ' + msg}", file=sys.stderr)
+    if failed > SHOW_FAILED:
+        print(f"  ... and {failed - SHOW_FAILED} more (see the status and message columns)", file=sys.stderr)
+    print(f"batch: {s['rows']} rows, {s['ok']} ok, {failed} failed ({s['input_errors']} input, "
+          f"{s['flight_errors']} flight errors) in {s['seconds']:.1f} s with {s['jobs']} job(s); wrote {s['output']}",
+          file=sys.stderr)
+    if args.json:
+        print(json.dumps(s))
+    return 0
+
+
+def register(add):
+    s = add("batch", cmd_batch, "solve one mission per row of a CSV file (README: Batch)")
+    s.add_argument("input", metavar="IN.csv", help="the missions, one per row")
+    s.add_argument("-o", "--output", metavar="OUT.csv", required=True, help="the results, one row per mission")
+    s.add_argument("--jobs", type=_jobs, default=1, metavar="N", help="worker processes (default: %(default)s)")

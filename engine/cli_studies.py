@@ -1,0 +1,95 @@
+"""Study commands of the ``tripfuel`` CLI: payload-range, drag-study (docs/STUDIES.md)."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+from pathlib import Path
+
+from engine import model, studies
+from engine.errors import InputError
+
+
+def _points(text):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--points {text!r} is not a whole number") from None
+    if v < 4:
+        raise argparse.ArgumentTypeError(f"--points {text!r} must be at least 4 (the first point and the "
+                                         f"three corners)")
+    return v
+
+
+def _deltas(text):
+    try:
+        return studies.parse_deltas(text, "--deltas")
+    except InputError as exc:  # argparse names the option itself
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--deltas: ")) from None
+
+
+def _png_target(path) -> Path | None:
+    """The --png path, checked before the study runs (its folder must exist and be writable)."""
+    if path is None:
+        return None
+    p = Path(path)
+    folder = p.parent if str(p.parent) else Path(".")
+    if p.is_dir():
+        raise InputError(f"--png {path}: is a folder; give a file name such as payload_range.png")
+    if not folder.is_dir():
+        raise InputError(f"--png {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise InputError(f"--png {path}: folder {folder} is not writable")
+    return p
+
+
+def cmd_payload_range(args):
+    png = _png_target(args.png)
+    m = model.load(args.workbook)
+    study = studies.payload_range(m, points=args.points,
+                                  progress=studies.terminal_progress("payload-range", args.json))
+    thesis = studies.thesis_corners()
+    if png:
+        from engine import plots
+        plots.save_png(plots.payload_range_figure(study, m.inputs, thesis), png)
+    if args.json:
+        print(json.dumps({"points": study["points"], "corners": study["corners"]}))
+    else:
+        print(studies.payload_range_table(study, thesis))
+        if png:
+            print(f"  wrote {png}")
+    return 0
+
+
+def cmd_drag_study(args):
+    png = _png_target(args.png)
+    m = model.load(args.workbook)
+    study = studies.drag_study(m.aircraft, m.inputs, args.deltas, fuel_lb=args.fuel, payload_lb=args.payload,
+                               range_nm=args.range, refs=m.refs,
+                               progress=studies.terminal_progress("drag-study", args.json))
+    if png:
+        from engine import plots
+        plots.save_png(plots.drag_study_figure(study), png)
+    if args.json:
+        print(json.dumps({"rows": study["rows"]}))
+    else:
+        print(studies.drag_study_table(study))
+        if png:
+            print(f"  wrote {png}")
+    return 0
+
+
+def register(add):
+    from engine.cli import _nonneg
+    s = add("payload-range", cmd_payload_range,
+            "the payload-range diagram under the workbook's limits and reserves (corners: Figures 3.8, 3.6, 3.7)")
+    s.add_argument("--points", type=_points, default=21, help="number of points, corners included (default 21)")
+    s.add_argument("--png", help="also write the diagram as a PNG picture")
+    s = add("drag-study", cmd_drag_study,
+            "trip fuel, time and range or fuel against a change of the en-route drag (drag_factor)")
+    s.add_argument("--deltas", type=_deltas, default=studies.DEFAULT_DELTAS_PCT, metavar="PCT,PCT,...",
+                   help="drag changes in %% (default -5,-2,-1,0,1,2,5; write --deltas=-5,0,5)")
+    for opt, unit in (("--fuel", "lb"), ("--payload", "lb"), ("--range", "nm")):
+        s.add_argument(opt, type=_nonneg(opt), help=f"({unit}) --fuel + --payload: range solved; --payload + "
+                                                     f"--range: fuel solved; none: the workbook's INPUT column")
+    s.add_argument("--png", help="also write the study as a PNG picture")

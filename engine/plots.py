@@ -1,0 +1,111 @@
+"""PNG pictures of the studies (matplotlib, Agg backend; no display needed).
+
+* :func:`payload_range_figure` - the payload-range diagram: the three legs, our corners, the
+  thesis's corner points (Figures 3.8, 3.6, 3.7, read from workbook/reference/thesis_samples.csv)
+  and the MTOW, max. payload and max. fuel limits annotated.
+* :func:`drag_study_figure` - trip fuel change (%) against drag change (%), and the solved range
+  (nm) or fuel (lb) against drag change on a second panel.
+
+Each returns a :class:`matplotlib.figure.Figure` (so its labels can be checked); :func:`save_png`
+writes it.  pyplot is not used, so no global backend state is touched.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from engine import studies
+
+
+
+def payload_range_figure(study: dict, inputs: dict, thesis: dict | None = None) -> Figure:
+    """The payload-range diagram of :func:`engine.studies.payload_range` (range nm, payload lb).
+
+    ``inputs``: the workbook inputs (limits mtow, max_payload, max_fuel in lb); ``thesis``: the
+    corner points of :func:`engine.studies.thesis_corners` (default: read from the CSV).
+    """
+    thesis = thesis if thesis is not None else studies.thesis_corners()
+    pts, cs = study["points"], study["corners"]
+    fig = Figure(figsize=(9.0, 5.6), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(1, 1, 1)
+    xs = [p["range_nm"] for p in pts]
+    ys = [p["payload_lb"] for p in pts]
+    ax.plot(xs, ys, "-", color="tab:blue", lw=2.2, marker="o", ms=3.5, label="tripfuel (this model)")
+    ax.plot([cs[k]["range_nm"] for k in studies.CORNERS], [cs[k]["payload_lb"] for k in studies.CORNERS],
+            "o", color="tab:blue", ms=9, mfc="white", mew=2, label="tripfuel corners")
+    ax.plot([thesis[k]["range_nm"] for k in studies.CORNERS], [thesis[k]["payload_lb"] for k in studies.CORNERS],
+            "D", color="tab:red", ms=8, label="thesis, Figures 3.8 / 3.6 / 3.7")
+    offsets = {"max_payload": ((-12, 12), "right"), "max_fuel": ((12, 8), "left"), "ferry": ((-14, 22), "right")}
+    for k in studies.CORNERS:
+        c, t = cs[k], thesis[k]
+        (dx, dy), ha = offsets[k]
+        ax.annotate(f"{studies.CORNER_LABELS[k]}\nours {c['range_nm']:.0f} nm, Fig. {t['figure']} "
+                    f"{t['range_nm']:.0f} nm", (c["range_nm"], c["payload_lb"]),
+                    xytext=(dx, dy), textcoords="offset points", ha=ha, va="bottom", fontsize=8)
+    # the limits along the legs
+    mid_a = 0.5 * (pts[0]["range_nm"] + cs["max_payload"]["range_nm"])
+    ax.annotate(f"limit: max. payload {inputs['max_payload']:.0f} lb", (mid_a, inputs["max_payload"]),
+                xytext=(0, -16), textcoords="offset points", ha="center", fontsize=9, color="dimgray")
+    if cs["max_fuel"] != cs["max_payload"]:
+        b = (0.5 * (cs["max_payload"]["range_nm"] + cs["max_fuel"]["range_nm"]),
+             0.5 * (cs["max_payload"]["payload_lb"] + cs["max_fuel"]["payload_lb"]))
+        ax.annotate(f"limit: MTOW {inputs['mtow']:.0f} lb", b, xytext=(-10, -30), textcoords="offset points",
+                    ha="right", fontsize=9, color="dimgray",
+                    arrowprops=dict(arrowstyle="-", color="dimgray", lw=0.8))
+    c = (0.5 * (cs["max_fuel"]["range_nm"] + cs["ferry"]["range_nm"]),
+         0.5 * (cs["max_fuel"]["payload_lb"] + cs["ferry"]["payload_lb"]))
+    ax.annotate(f"limit: max. fuel {inputs['max_fuel']:.0f} lb", c, xytext=(-10, -30), textcoords="offset points",
+                ha="right", fontsize=9, color="dimgray", arrowprops=dict(arrowstyle="-", color="dimgray", lw=0.8))
+    ax.axhline(inputs["max_payload"], color="lightgray", lw=0.8, ls="--", zorder=0)
+    ax.set_xlim(0, max(xs + [t["range_nm"] for t in thesis.values()]) * 1.06)
+    ax.set_ylim(0, inputs["max_payload"] * 1.2)
+    ax.set_xlabel("range (nm)")
+    ax.set_ylabel("payload (lb)")
+    ax.set_title("Payload-range diagram, Boeing 757-200 model (ICAO international reserves)")
+    ax.grid(True, alpha=0.35)
+    ax.legend(loc="lower left", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def drag_study_figure(study: dict) -> Figure:
+    """Two panels of :func:`engine.studies.drag_study`: trip fuel change (%) and the solved quantity
+    against the drag change (%)."""
+    rows = study["rows"]
+    solved = study["solved_for"]
+    xs = [r["drag_delta_pct"] for r in rows]
+    fig = Figure(figsize=(10.0, 4.4), dpi=100)
+    FigureCanvasAgg(fig)
+    ax1, ax2 = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    ax1.plot(xs, [r["trip_fuel_change_pct"] for r in rows], "-o", color="tab:blue", lw=2)
+    ax1.axhline(0, color="gray", lw=0.8)
+    ax1.axvline(0, color="gray", lw=0.8)
+    ax1.set_xlabel("drag change (%)")
+    ax1.set_ylabel("trip fuel change (%)")
+    ax1.set_title("Trip fuel against drag")
+    ax1.grid(True, alpha=0.35)
+    ax2.plot(xs, [r[solved] for r in rows], "-o", color="tab:green", lw=2)
+    ax2.axvline(0, color="gray", lw=0.8)
+    ax2.set_xlabel("drag change (%)")
+    ax2.set_ylabel(studies.SOLVED_LABELS[solved])
+    what = {"range_nm": "Range at fixed fuel", "fuel_on_board_lb": "Fuel at fixed range",
+            "payload_lb": "Payload at fixed fuel and range"}[solved]
+    ax2.set_title(f"{what} against drag")
+    ax2.grid(True, alpha=0.35)
+    zero = min(rows, key=lambda r: abs(r["drag_delta_pct"]))
+    given = ", ".join(f"{studies.SOLVED_LABELS[k].split(' (')[0]} {zero[k]:.0f} {studies.SOLVED_LABELS[k][-3:-1]}"
+                      for k in ("fuel_on_board_lb", "payload_lb", "range_nm") if k != solved)
+    fig.suptitle(f"Drag study ({given}): drag factor x (1 + change/100) on climb, cruise, descent, diversion "
+                 f"and hold", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def save_png(fig: Figure, path, dpi: int = 110) -> Path:
+    """Write ``fig`` as a PNG at ``path``; returns the path."""
+    path = Path(path)
+    fig.savefig(path, format="png", dpi=dpi)
+    return path
