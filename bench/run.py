@@ -156,13 +156,30 @@ def bench_batch(n: int, jobs: int) -> dict:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def profile_text(m, figure: str, top: int = 12) -> str:
-    s = next(x for x in run.thesis_samples() if x["figure"] == figure)
-    inp = run.sample_inputs(m.inputs, s)
+def batch_cpu(n: int = 400) -> dict:
+    """CPU time per mission of the batch mix, in this process (one core), after 40 to warm up."""
+    from engine import batch
+    solver = batch.Solver(None)
+    rows = batch_missions(n + 40, seed=9)
+    for i, r in enumerate(rows[:40]):
+        solver.solve_row(i + 2, r)
+    t0 = time.process_time()
+    for i, r in enumerate(rows[40:]):
+        solver.solve_row(i + 42, r)
+    return {"batch_cpu_ms_per_mission": round(1000.0 * (time.process_time() - t0) / n, 2)}
+
+
+def profile_text(top: int = 14) -> str:
+    """cProfile of 200 missions of the batch mix (every input type), by own time."""
+    from engine import batch
+    solver = batch.Solver(None)
+    rows = batch_missions(240, seed=10)
+    for i, r in enumerate(rows[:40]):
+        solver.solve_row(i + 2, r)
     pr = cProfile.Profile()
     pr.enable()
-    for _ in range(5):
-        run.solve(m.aircraft, inp, m.refs, with_check=False)
+    for i, r in enumerate(rows[40:]):
+        solver.solve_row(i + 42, r)
     pr.disable()
     buf = io.StringIO()
     pstats.Stats(pr, stream=buf).strip_dirs().sort_stats("tottime").print_stats(top)
@@ -225,8 +242,11 @@ def doc_block(res: dict, m) -> str:
     out += ["", f"`batch_10000_s`: {res.get('batch_rows')} missions ({res.get('batch_ok')} solved, the rest reported "
                 f"as out of reach or out of the limits), `--jobs {res.get('batch_jobs')}`, whole process including start-up "
                 f"and the workbook read by each worker.",
-            "", "Profile of the payload solve (Figure 3.10, 5 solves, cProfile, by own time):", "", "```",
-            profile_text(m, PAYLOAD_FIG), "```", "", END]
+            f"One core solves that mix in {res.get('batch_cpu_ms_per_mission')} ms of CPU a mission, so "
+            f"10,000 missions need about {res.get('batch_cpu_ms_per_mission', 0) * 10:.0f} s of CPU; here "
+            f"`--jobs 2` divides that by {mc['parallel_speedup_2_processes']}, and two full cores would divide it by 2.",
+            "", "Profile of 200 missions of the batch mix (cProfile, by own time; cProfile's overhead inflates "
+                "the small functions):", "", "```", profile_text(), "```", "", END]
     return "\n".join(out)
 
 
@@ -260,11 +280,13 @@ def main(argv=None) -> int:
     res.update(bench_make_run(1 if args.quick else 3))
     print(f"make run: {res['make_run_s']} s", flush=True)
     n = 1000 if args.quick else BATCH_ROWS
+    res.update(batch_cpu(100 if args.quick else 400))
     res.update(bench_batch(n, BATCH_JOBS))
-    if args.quick:
-        res["batch_10000_s"] = round(res.pop("batch_10000_s") * BATCH_ROWS / n, 2)
-        res["batch_note"] = f"--quick: {n} missions, scaled to {BATCH_ROWS}"
-    print(f"batch of {n} missions, --jobs {BATCH_JOBS}: {res['batch_10000_s']} s", flush=True)
+    sec = res["batch_10000_s"]
+    if args.quick:   # a smoke run: not a measurement of the target
+        res["batch_10000_s"], res["batch_quick_s"] = None, sec
+        res["batch_note"] = f"--quick: {n} missions in {sec} s; batch_10000_s not measured"
+    print(f"batch of {n} missions, --jobs {BATCH_JOBS}: {sec} s", flush=True)
     res["targets"] = TARGETS
     res["missed"] = [k for k, t in TARGETS.items() if res.get(k) is not None and res[k] > t]
     res["bench_s"] = round(time.perf_counter() - t0, 1)

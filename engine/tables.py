@@ -126,6 +126,7 @@ class Table2D:
         self._row_cols = tuple(self.cols[j0:j1 + 1] for j0, j1 in spans)
         self._row_vals = tuple(self.values[i][j0:j1 + 1] for i, (j0, j1) in enumerate(spans))
         self._last_row = len(self.rows) - 2
+        self._last_col = tuple(len(c) - 2 for c in self._row_cols)   # each row's last interval
         self._same_span = tuple(a == b for a, b in zip(spans, spans[1:])) + (False,)
         self._at = {}   # row value -> _rows_at(row value), for the rows inside the grid
         self.outside_count = 0   # look-ups outside the grid so far (a caller may skip a repeat of a clean one)
@@ -151,10 +152,8 @@ class Table2D:
         j = bisect_right(cs, c) - 1   # clamped to the end intervals (_interval)
         if j < 0:
             j = 0
-        else:
-            last = len(cs) - 2
-            if j > last:
-                j = last
+        elif j > self._last_col[i]:
+            j = self._last_col[i]
         c1 = cs[j]
         if c == c1:
             return vs[j]
@@ -197,9 +196,8 @@ class Table2D:
             # both rows span the same columns and c lies inside: one bisection serves both rows;
             # each row's value is computed exactly as _along_row computes it
             j = bisect_right(cs, c) - 1
-            last = len(cs) - 2
-            if j > last:
-                j = last
+            if j > self._last_col[i]:
+                j = self._last_col[i]
             va, vb = self._row_vals[i], self._row_vals[i + 1]
             c1 = cs[j]
             if c == c1:

@@ -275,7 +275,7 @@ def subclides(aircraft, kind: str, schedule: Schedule, w1_lb: float, h1_ft: floa
     prev = None
     polar, memo, climb = aircraft.polar, aircraft.memo, kind == "climb"
     pb = None
-    for h_a, h_b, below, reg, m_a, m_b in plan:
+    for h_a, h_b, _below, reg, m_a, m_b in plan:
         reg_a = reg_b = reg
         if level and prev is not None:
             change(h_a, prev if forward else (reg_a, m_a), (reg_a, m_a) if forward else prev)
