@@ -121,14 +121,13 @@ def _payload_from(ctx: "mission.Context", fuel: float, range_nm: float) -> Missi
     cap, tol_nm = inp["max_iterations"], 0.01 * inp["range_err_nm"]
     a, fa = 0.0, r_zero.range_nm - range_nm
     b, fb = p_max, r_full.range_nm - range_nm
-    side, total = 0, r_zero.iterations + r_full.iterations
+    side = 0
     for _ in range(cap):
         x = b - fb * (b - a) / (fb - fa)
         res = ctx.range_from(fuel, x)
         fx = res.range_nm - range_nm
-        total += res.iterations
         if abs(fx) <= tol_nm:
-            res.iterations = total
+            res.iterations = ctx.iterations  # every loop pass of every solve on the way
             return res
         if fx * fb < 0:
             a, fa = b, fb
