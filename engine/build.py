@@ -108,30 +108,27 @@ def _input_sheet(book: BookSpec) -> None:
     s.put("A30", "warnings:", "section")
     s.put("B31", None, "status")
     s.merges.append("B31:J33")
-    s.put("A34", "ASSUMPTIONS: what the thesis needs but does not give (docs/ASSUMPTIONS.md)", "section")
-    for ref, text in (("A35", "quantity"), ("C35", "value"), ("D35", "unit"), ("E35", "source")):
-        s.put(ref, text, "header")
-    for f in layout.ASSUMPTION_FIELDS:
-        row = f.cell[1:]
-        s.put("A" + row, f.label, "label")
-        s.put(f.cell, f.default, "input", comment=f"{f.name}: {f.label} ({f.unit})"
-              + (f"; one of: {', '.join(f.choices)}" if f.choices else ""))
-        s.put("D" + row, f.unit, "unit")
-        s.put("E" + row, f.source, "note")
+    _field_block(s, 34, "ASSUMPTIONS: what the thesis needs but does not give (docs/ASSUMPTIONS.md)",
+                 ("quantity", "value", "unit", "source"), layout.ASSUMPTION_FIELDS)
     s.put("A52", "Inputs are blue on yellow; outputs green; check values grey; formulas purple. "
                  "Each input cell has a defined name (see its comment).", "note")
-    s.put("A54", "STUDIES: 'tripfuel recalc' writes the sheets PayloadRange and DragStudy when switched on "
-                 "(docs/STUDIES.md)", "section")
-    for ref, text in (("A55", "study setting"), ("C55", "value"), ("D55", "unit"), ("E55", "what")):
-        s.put(ref, text, "header")
-    for f in layout.STUDY_FIELDS:
+    _field_block(s, 54, "STUDIES: 'tripfuel recalc' writes the sheets PayloadRange and DragStudy when switched on "
+                        "(docs/STUDIES.md)", ("study setting", "value", "unit", "what"), layout.STUDY_FIELDS)
+    s.widths.update({"A": 22, "B": 11, "C": 11, "D": 11, "E": 11, "F": 13, "G": 24, "H": 10, "I": 11, "J": 11})
+
+
+def _field_block(s: SheetSpec, row0: int, heading: str, columns: tuple, fields) -> None:
+    """A titled block of input fields: label (A), value (C, the named cell), unit (D), note (E)."""
+    s.put(f"A{row0}", heading, "section")
+    for col, text in zip("ACDE", columns):
+        s.put(f"{col}{row0 + 1}", text, "header")
+    for f in fields:
         row = f.cell[1:]
         s.put("A" + row, f.label, "label")
         s.put(f.cell, f.default, "input", comment=f"{f.name}: {f.label} ({f.unit or 'text'})"
               + (f"; one of: {', '.join(f.choices)}" if f.choices else ""))
         s.put("D" + row, f.unit, "unit")
         s.put("E" + row, f.source, "note")
-    s.widths.update({"A": 22, "B": 11, "C": 11, "D": 11, "E": 11, "F": 13, "G": 24, "H": 10, "I": 11, "J": 11})
 
 
 def _table_sheet(book: BookSpec, spec: layout.TableSpec) -> None:

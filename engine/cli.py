@@ -36,26 +36,24 @@ def _finite(name):
     return conv
 
 
-def _nonneg(name):
+def _bounded(name, ok, rule):
+    """An argparse type: a finite number for which ``ok(v)`` holds, else '<name> ... <rule>'."""
     base = _finite(name)
 
     def conv(text):
         v = base(text)
-        if v < 0:
-            raise argparse.ArgumentTypeError(f"{name} {text!r} must not be negative")
+        if not ok(v):
+            raise argparse.ArgumentTypeError(f"{name} {text!r} {rule}")
         return v
     return conv
+
+
+def _nonneg(name):
+    return _bounded(name, lambda v: v >= 0, "must not be negative")
 
 
 def _positive(name):
-    base = _finite(name)
-
-    def conv(text):
-        v = base(text)
-        if v <= 0:
-            raise argparse.ArgumentTypeError(f"{name} {text!r} must be greater than 0")
-        return v
-    return conv
+    return _bounded(name, lambda v: v > 0, "must be greater than 0")
 
 
 def _emit(args, data: dict, line: str) -> None:
