@@ -138,17 +138,22 @@ def summary(inputs: dict, run, extra: dict | None = None) -> str:
              f"{run.seconds * 1000:.0f} ms"]
     lines.append(f"  cruise {inputs['cruise_alt_ft']:g} ft at Mach {inputs['cruise_mach']:g}; diversion "
                  f"{inputs['div_range_nm']:g} nm at {inputs['div_alt_ft']:g} ft, Mach {inputs['div_mach']:g}")
-    lines.append(f"  {'':24s}{'OUTPUT':>12s}{'CHECK':>12s}")
-    rows = [("fuel on board (lb)", r.fuel_on_board_lb, None), ("payload (lb)", r.payload_lb, None),
-            ("brake release w. (lb)", r.brake_release_weight_lb, None),
-            ("range (nm)", r.range_nm, c.range_nm if c else None),
-            ("contingency fuel (%)", r.contingency_pct, c.contingency_pct if c else None),
-            ("trip fuel (lb)", r.trip_fuel_lb, c.trip_fuel_lb if c else None),
-            ("trip time (min)", r.trip_time_min, c.trip_time_min if c else None),
-            ("block fuel (lb)", r.block_fuel_lb, None), ("reserve fuel (lb)", r.reserve_fuel_lb, None)]
-    for label, v, cv in rows:
+    lines.append(f"  {'':24s}{'OUTPUT':>12s}{'CHECK':>12s}{'INPUT':>12s}")
+    given = {k: inputs.get(k) for k in ("fuel_in", "payload_in", "brw_in", "range_in", "contingency_in")}
+    rows = [("fuel on board (lb)", r.fuel_on_board_lb, None, given["fuel_in"]),
+            ("payload (lb)", r.payload_lb, None, given["payload_in"]),
+            ("brake release w. (lb)", r.brake_release_weight_lb, None, given["brw_in"]),
+            ("range (nm)", r.range_nm, c.range_nm if c else None, given["range_in"]),
+            ("contingency fuel (%)", r.contingency_pct, c.contingency_pct if c else None, given["contingency_in"]),
+            ("trip fuel (lb)", r.trip_fuel_lb, c.trip_fuel_lb if c else None, None),
+            ("trip time (min)", r.trip_time_min, c.trip_time_min if c else None, None),
+            ("block fuel (lb)", r.block_fuel_lb, None, None), ("reserve fuel (lb)", r.reserve_fuel_lb, None, None)]
+    for label, v, cv, gv in rows:
         fmt = "{:12.2f}" if "%" in label or "min" in label else "{:12.1f}"
-        lines.append(f"  {label:24s}{fmt.format(v)}" + (fmt.format(cv) if cv is not None else ""))
+        cols = [fmt.format(v), fmt.format(cv) if cv is not None else " " * 12]
+        if label.startswith(("fuel on", "payload", "brake", "range", "contingency")):
+            cols.append(fmt.format(gv) if gv is not None else f"{'unknown':>12s}")
+        lines.append(f"  {label:24s}" + "".join(cols).rstrip())
     for label, v in (extra or {}).items():
         lines.append(f"  {label:24s}{v}")
     lines.append(f"  {'segment':34s}{'fuel lb':>9s}{'time min':>10s}{'dist nm':>9s}{'W start lb':>12s}{'W end lb':>11s}")
