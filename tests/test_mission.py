@@ -25,7 +25,7 @@ from pathlib import Path
 
 import pytest
 
-from engine import build, model, run
+from engine import model, run
 from engine.diagnostics import TableWarning
 from engine.errors import FlightError, InputError
 from macros import main as main_macro
@@ -55,10 +55,8 @@ FIGURES = ("3.5", "3.6", "3.7", "3.8", "3.9", "3.10")
 # fixtures
 # ------------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def book(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("mission") / "aircraft.xlsx"
-    assert build.main(["-o", str(path)]) == 0
-    return path
+def book(fresh_book) -> Path:
+    return fresh_book
 
 
 @pytest.fixture(scope="module")

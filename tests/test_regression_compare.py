@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from engine import build, cli_mission, model, run
+from engine import cli_mission, model, run
 
 DATA = Path(__file__).resolve().parent / "data" / "compare_regression.json"
 REG = json.loads(DATA.read_text(encoding="utf-8"))
@@ -24,10 +24,8 @@ FIELDS = {"fuel_on_board_lb": "lb", "payload_lb": "lb", "brake_release_weight_lb
 
 
 @pytest.fixture(scope="module")
-def book(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("regression") / "aircraft.xlsx"
-    assert build.main(["-o", str(path)]) == 0
-    return path
+def book(fresh_book) -> Path:
+    return fresh_book
 
 
 @pytest.fixture(scope="module")

@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from engine import book as bookio
-from engine import build, layout, model, plots, recalc, run, studies
+from engine import layout, model, plots, recalc, run, studies
 from engine.errors import FlightError, InputError
 
 pytestmark = pytest.mark.filterwarnings("ignore::engine.diagnostics.TableWarning")
@@ -92,10 +92,8 @@ def png_size(path: Path) -> tuple[int, int]:
 # fixtures
 # --------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def book(tmp_path_factory) -> Path:
-    path = tmp_path_factory.mktemp("studies") / "aircraft.xlsx"
-    assert build.main(["-o", str(path)]) == 0
-    return path
+def book(fresh_book) -> Path:
+    return fresh_book
 
 
 @pytest.fixture(scope="module")
