@@ -1,0 +1,31 @@
+"""A chart a user added to the workbook survives `tripfuel recalc` (openpyxl re-writes it)."""
+from __future__ import annotations
+
+import shutil
+import zipfile
+
+import openpyxl
+from openpyxl.chart import LineChart, Reference
+
+from engine import recalc
+
+
+def test_user_chart_survives_recalc(fresh_book, tmp_path):
+    path = tmp_path / "aircraft.xlsx"
+    shutil.copyfile(fresh_book, path)
+    wb = openpyxl.load_workbook(path)
+    ws = wb.create_sheet("MyChart")
+    for i in range(1, 6):
+        ws.append([i, i * i])
+    chart = LineChart()
+    chart.title = "my squares"
+    chart.add_data(Reference(ws, min_col=2, min_row=1, max_row=5))
+    ws.add_chart(chart, "D2")
+    wb.save(path)
+    assert recalc.recalc(path, quiet=True) == 0
+    names = zipfile.ZipFile(path).namelist()
+    assert sum(n.startswith("xl/charts/chart") for n in names) == 1
+    after = openpyxl.load_workbook(path)
+    assert len(after["MyChart"]._charts) == 1
+    assert [[c.value for c in row] for row in after["MyChart"].iter_rows(max_col=2)] == \
+        [[i, i * i] for i in range(1, 6)]
