@@ -608,8 +608,8 @@ def write_study_sheet(wb, name: str, content: dict) -> None:
 def restore_study_charts(wb, skip: set = frozenset()) -> None:
     """Rebuild the charts of every study sheet present in ``wb`` (except ``skip``) from its cells.
 
-    openpyxl drops the charts of a file it loads; without this, a recalc with a study switched
-    off would save its sheet without the chart.
+    openpyxl re-reads a loaded chart only as far as its chart model goes; rebuilding from the
+    declaration in engine/layout.py keeps the study charts whole, and never doubles them.
     """
     for spec in layout.STUDY_SHEETS:
         if spec.name in wb.sheetnames and spec.name not in skip:
@@ -631,7 +631,7 @@ def _add_study_charts(ws, spec: layout.StudySheet) -> None:
     """The native scatter charts of ``spec`` over the values in ``ws``; a chart without data is left out."""
     from openpyxl.chart import Reference, ScatterChart, Series
     from openpyxl.chart.shapes import GraphicalProperties
-    ws._charts = []  # a fresh chart list (a loaded sheet has none; a rewritten one must not double them)
+    ws._charts = []  # a fresh chart list: the one openpyxl re-read (or wrote before) must not double
     for ch in spec.charts:
         chart = ScatterChart()
         chart.title = _cell_text(ws, ch.title)

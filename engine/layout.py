@@ -245,8 +245,9 @@ class ChartSpec:
 class StudySheet:
     """A study sheet: its name, the switch on the Input sheet, the header row of its table, its charts.
 
-    The charts are rebuilt from the sheet's cells on every recalc (openpyxl does not keep the
-    charts of a file it loads), so a sheet written earlier keeps its chart while the study is off.
+    The charts are rebuilt from the sheet's cells and this declaration on every recalc (openpyxl
+    keeps a loaded chart only as far as its chart model goes), so a sheet written earlier keeps its
+    full chart while the study is off.
     """
 
     name: str
@@ -362,7 +363,6 @@ TABLES = (
               "drag coefficient (-)", _MACH, ("cl", "-", "Lift coefficient"), policy="error", blanks=True),
 )
 TABLE_BY_KEY = {t.key: t for t in TABLES}
-CFF_KEYS = tuple(t.key for t in TABLES if t.kind == "cff")
 A3_FRAGMENT_COL = "AA"  # column where the surviving A.3 fragment is shown (not part of the grid)
 
 

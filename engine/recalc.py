@@ -85,11 +85,9 @@ def recalc(path: Path, out: Path | None = None, force: bool = False, quiet: bool
     return 0
 
 
-def _result_formulas(path: Path) -> dict:
-    """The results block's formulas of the outputs, evaluated by ``formulas`` (label -> text).
-
-    ``path``: a workbook file, or a Book already holding the outputs just written."""
-    b = path if isinstance(path, bookio.Book) else bookio.Book(path)
+def _result_formulas(b: "bookio.Book") -> dict:
+    """The results block's formulas of the outputs, evaluated by ``formulas`` (label -> text),
+    from the open Book that holds the outputs just written."""
     refs = [(layout.INPUT_SHEET, cell) for cell, *_ in layout.RESULT_FORMULAS]
     vals = b.formula_values(refs)
     out = {}

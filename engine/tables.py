@@ -84,14 +84,6 @@ class Table1D:
             return ys[i + 1]
         return ys[i] + (ys[i + 1] - ys[i]) * (x - x1) / (x2 - x1)
 
-    def inverse(self, y: float, column: str) -> float:
-        """The abscissa at which ``column`` equals ``y`` (the column must be strictly monotone)."""
-        ys, xs = self.columns[column], self.x
-        if ys[0] > ys[-1]:
-            ys, xs = ys[::-1], xs[::-1]
-        inv = Table1D(self.key, self.title, column, "", ys, {"x": xs}, self.policy, self.sheet)
-        return inv(y, "x")
-
 
 class Table2D:
     """A two-dimensional table: ``values[i][j]`` at ``rows[i]``, ``cols[j]``; ``None`` is blank.
@@ -215,7 +207,3 @@ class Table2D:
             v1 = self._along_row(i, c)
             v2 = self._along_row(i + 1, c)
         return v1 + (v2 - v1) * dr / span
-
-    def node(self, i: int, j: int) -> float | None:
-        """The printed value at row index ``i`` and column index ``j`` (None where blank)."""
-        return self.values[i][j]

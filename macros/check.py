@@ -41,8 +41,8 @@ def check(aircraft, inp: dict, solved: MissionResult, refs: dict | None = None) 
                      w2_lb=solved.tod_weight_lb)
     desc = ctx.clides("descent", "descent", ctx.descent, cru.w2_lb, i["cruise_alt_ft"], 1500.0, i["descent_step_ft"])
     app = ctx.approach(desc.w2_lb - i["approach_fuel_lb"])
-    trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, to.weight_lb, to), _fwd("climb", climb, 0),
-            _fwd("cruise", cru, 0), _fwd("descent", desc, 0), app]
+    trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, to.weight_lb, to), _fwd("climb", climb),
+            _fwd("cruise", cru), _fwd("descent", desc), app]
     w_land = app.w_end_lb
     legs = []
     w = w_land
@@ -60,8 +60,8 @@ def check(aircraft, inp: dict, solved: MissionResult, refs: dict | None = None) 
                       hold=True)
     app2 = ctx.approach(hold.w2_lb - i["approach_fuel_lb"])
     app2.name = "approach and landing (alternate)"
-    legs += [_fwd("diversion climb", dclimb, 0), _fwd("diversion cruise", dcru, 0),
-             _fwd("diversion descent", ddesc, 0), _fwd("hold", hold, 0, distance=False), app2]
+    legs += [_fwd("diversion climb", dclimb), _fwd("diversion cruise", dcru),
+             _fwd("diversion descent", ddesc), _fwd("hold", hold, distance=False), app2]
     zfw = solved.zero_fuel_weight_lb
     taxi = Segment("taxi", i["taxi_fuel_lb"], 0.0, 0.0, brw + i["taxi_fuel_lb"], brw)
     rng = sum(s.distance_nm for s in trip)

@@ -20,7 +20,6 @@ LEG_CELLS = {"take-off": ("fuel_in", "payload_in", "brw_in"), "climb": ("cruise_
              "diversion cruise": ("div_alt_ft", "div_mach"), "diversion descent": ("div_alt_ft", "div_descent_mach"),
              "hold": ("hold_alt_ft", "hold_time_min")}
 FIRST_CLIMB_GUESS_NM = 27.0  # the thesis's first guess of the climb distance (ERRATA: flowchart C.1/C.2)
-TRIP = ("taxi", "take-off", "climb", "cruise", "descent", "approach")
 
 
 @dataclass
@@ -58,7 +57,7 @@ class MissionResult:
     tod_weight_lb: float = 0.0
 
 
-def _fwd(name, r, w_start, distance=True):
+def _fwd(name, r, distance=True):
     """A Segment in flight order from a macro result run forwards or backwards."""
     fuel, t = abs(r.fuel_lb), abs(r.time_min)
     d = abs(r.distance_nm) if distance else 0.0
@@ -168,6 +167,30 @@ class Context:
         if count[0] > self.cap:
             raise ConvergenceError(solver, unknown, tol, self.cap, residual, self.ref("max_iterations"))
 
+    def _cruise_climb_back(self, leg, solver, total_nm, desc, alt, mach, cruise_step, sched, climb_step,
+                           too_short, **cruise_kw):
+        """Backwards from the top of descent ``desc``: the cruise over ``total_nm`` less the descent
+        and climb distances, then the climb ``leg`` back down to 1500 ft (C.1/C.2).
+
+        Unknown: the climb distance (nm), from the last solve's value (first: the thesis's 27 nm);
+        tolerance ``self.tol_nm``; cap ``max_iterations``.  Returns (cruise, climb, cruise nm).
+        """
+        cruise_name = "diversion cruise" if leg == "diversion climb" else "cruise"
+        d_climb, prev, n = self.guess_nm[leg], None, [0]
+        while True:
+            self._tick(n, solver, f"{leg} distance", f"{self.tol_nm:g} nm",
+                       "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
+            cruise_nm = total_nm - abs(desc.distance_nm) - d_climb
+            if cruise_nm <= 0:
+                raise FlightError(too_short(abs(desc.distance_nm) + d_climb))
+            cru = self.cruise(cruise_name, alt, mach, cruise_step, desc.w2_lb, distance_nm=-cruise_nm, **cruise_kw)
+            climb = self.clides(leg, "climb", sched, cru.w2_lb, alt, 1500.0, climb_step)
+            prev, d_climb = d_climb, abs(climb.distance_nm)
+            if abs(d_climb - prev) <= self.tol_nm:
+                break
+        self.guess_nm[leg] = d_climb
+        return cru, climb, cruise_nm
+
     # -- reserves, backwards from the touch-down at the alternate (C.1) ----------------------
     def reserves_backward(self, w_touchdown: float):
         """Reserve legs in flight order and the landing weight at the destination (lb)."""
@@ -179,24 +202,13 @@ class Context:
                            time_min=-i["hold_time_min"], hold=True)
         ddesc = self.clides("diversion descent", "descent", self.div_descent, hold.w2_lb, hold_alt,
                             i["div_alt_ft"], i["div_descent_step_ft"])
-        d_climb, prev, n = self.guess_nm["diversion climb"], None, [0]
-        while True:
-            self._tick(n, "main (diversion)", "diversion climb distance", f"{self.tol_nm:g} nm",
-                       "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
-            cruise_nm = i["div_range_nm"] - abs(ddesc.distance_nm) - d_climb
-            if cruise_nm < 0:
-                raise FlightError(f"{self.ref('div_range_nm')}: diversion range {i['div_range_nm']:g} nm is shorter "
-                                  f"than the diversion climb and descent ({d_climb + abs(ddesc.distance_nm):.1f} nm)")
-            dcru = self.cruise("diversion cruise", i["div_alt_ft"], i["div_mach"], i["div_cruise_step_lb"],
-                               ddesc.w2_lb, distance_nm=-cruise_nm)
-            dclimb = self.clides("diversion climb", "climb", self.div_climb, dcru.w2_lb, i["div_alt_ft"], 1500.0,
-                                 i["div_climb_step_ft"])
-            prev, d_climb = d_climb, abs(dclimb.distance_nm)
-            if abs(d_climb - prev) <= self.tol_nm:
-                break
-        self.guess_nm["diversion climb"] = d_climb
-        legs = [_fwd("diversion climb", dclimb, 0), _fwd("diversion cruise", dcru, 0),
-                _fwd("diversion descent", ddesc, 0), _fwd("hold", hold, 0, distance=False), app2]
+        dcru, dclimb, cruise_nm = self._cruise_climb_back(
+            "diversion climb", "main (diversion)", i["div_range_nm"], ddesc, i["div_alt_ft"], i["div_mach"],
+            i["div_cruise_step_lb"], self.div_climb, i["div_climb_step_ft"],
+            lambda d: f"{self.ref('div_range_nm')}: diversion range {i['div_range_nm']:g} nm is shorter than the "
+                      f"diversion climb and descent ({d:.1f} nm)")
+        legs = [_fwd("diversion climb", dclimb), _fwd("diversion cruise", dcru),
+                _fwd("diversion descent", ddesc), _fwd("hold", hold, distance=False), app2]
         w = dclimb.w2_lb
         if i["overshoot_method"] == "takeoff_table":
             ov = self._leg("overshoot", subtakeoff.takeoff_backward, self.ac, w)
@@ -271,7 +283,7 @@ class Context:
             cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], climb.w2_lb,
                               w2_lb=desc.w2_lb)
             trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, to.weight_lb, to),
-                    _fwd("climb", climb, 0), _fwd("cruise", cru, 0), _fwd("descent", desc, 0), app]
+                    _fwd("climb", climb), _fwd("cruise", cru), _fwd("descent", desc), app]
             return self._result(brw, payload, trip, res_legs, w_land, div_nm, desc.w2_lb)
         return self._contingency_loop(payload, one_pass)
 
@@ -282,22 +294,11 @@ class Context:
         def one_pass(w_td):
             res_legs, w_land, div_nm = self.reserves_backward(w_td)
             app, desc = self._descent_back(w_land)
-            d_climb, prev, n = self.guess_nm["climb"], None, [0]
-            while True:
-                self._tick(n, "main (fuel)", "climb distance", f"{self.tol_nm:g} nm",
-                           "n/a" if prev is None else f"{abs(d_climb - prev):.4f} nm")
-                cruise_nm = range_nm - abs(desc.distance_nm) - d_climb
-                if cruise_nm <= 0:
-                    raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm is shorter than the climb and "
-                                      f"descent ({abs(desc.distance_nm) + d_climb:.0f} nm)")
-                cru = self.cruise("cruise", i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"], desc.w2_lb,
-                                  distance_nm=-cruise_nm, w_max_lb=i["mtow"])
-                climb = self.clides("climb", "climb", self.climb, cru.w2_lb, i["cruise_alt_ft"], 1500.0,
-                                    i["climb_step_ft"])
-                prev, d_climb = d_climb, abs(climb.distance_nm)
-                if abs(d_climb - prev) <= self.tol_nm:
-                    break
-            self.guess_nm["climb"] = d_climb
+            cru, climb, _cruise_nm = self._cruise_climb_back(
+                "climb", "main (fuel)", range_nm, desc, i["cruise_alt_ft"], i["cruise_mach"], i["cruise_step_lb"],
+                self.climb, i["climb_step_ft"],
+                lambda d: f"{self.ref('range_in')}: range {range_nm:g} nm is shorter than the climb and descent "
+                          f"({d:.0f} nm)", w_max_lb=i["mtow"])
             to = self._leg("take-off", subtakeoff.takeoff_backward, self.ac, climb.w2_lb)
             brw = to.weight_lb
             fuel = brw - (i["oew"] + payload) + i["taxi_fuel_lb"]
@@ -308,6 +309,6 @@ class Context:
                 raise FlightError(f"{self.ref('range_in')}: range {range_nm:g} nm at payload {payload:.0f} lb needs "
                                   f"{fuel:.0f} lb of fuel, above max. fuel {i['max_fuel']:.0f} lb")
             trip = [Segment("take-off", to.fuel_lb, to.time_min, 0.0, brw, climb.w2_lb, to),
-                    _fwd("climb", climb, 0), _fwd("cruise", cru, 0), _fwd("descent", desc, 0), app]
+                    _fwd("climb", climb), _fwd("cruise", cru), _fwd("descent", desc), app]
             return self._result(brw, payload, trip, res_legs, w_land, div_nm, desc.w2_lb)
         return self._contingency_loop(payload, one_pass)
