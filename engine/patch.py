@@ -28,6 +28,7 @@ import functools
 import json
 import re
 import math
+import numbers
 from dataclasses import dataclass, field
 
 
@@ -75,9 +76,11 @@ class CellPatch:
         return out
 
     def put(self, sheet: str, cell: str, value, style: str = "") -> None:
-        if isinstance(value, float) and not math.isfinite(value):
-            raise ValueError(f"{sheet}!{cell}: refusing to write the non-finite number {value}")
-        self.writes.append(CellWrite(sheet, cell, value, style))
+        """Append one write.  ``value`` becomes a plain ``None``/``str``/``bool``/``int``/``float``:
+        a numpy scalar (``np.float64``, ``np.int64``, ``np.bool_``) is converted with its value
+        unchanged, and anything else (a list, an array, a date) is refused, as is a non-finite
+        number (ValueError, naming the cell)."""
+        self.writes.append(CellWrite(sheet, cell, plain_value(sheet, cell, value), style))
 
     def clear(self, sheet: str, anchor: str, cols: int, rows: int) -> None:
         self.clears.append(BlockClear(sheet, anchor, cols, rows))
@@ -102,6 +105,24 @@ class CellPatch:
         d = json.loads(text)
         return cls([CellWrite(*w) for w in d["writes"]], [BlockClear(*c) for c in d["clears"]],
                    list(d.get("studies", [])), dict(d.get("names", {})))
+
+
+def plain_value(sheet: str, cell: str, value):
+    """``value`` as the plain Python type a writer takes (see :meth:`CellPatch.put`)."""
+    if value is None or type(value) in (str, bool, int):
+        return value
+    if isinstance(value, str):
+        return str(value)
+    if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", "") == "b":
+        return bool(value)
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        f = float(value)
+        if not math.isfinite(f):
+            raise ValueError(f"{sheet}!{cell}: refusing to write the non-finite number {f}")
+        return f
+    raise ValueError(f"{sheet}!{cell}: refusing to write a value of type {type(value).__name__}")
 
 
 # --------------------------------------------------------------------------------------------

@@ -359,13 +359,24 @@ class Server:
             pass
         return {"result": ret, "seconds": seconds}
 
-    def cmd_dispatch(self, doc, url):
-        """``url`` dispatched to the document's frame, as a menu entry or a toolbar button does."""
+    def cmd_dispatch(self, doc, url, activate=True):
+        """``url`` dispatched to the document's frame, as a menu entry or a toolbar button does.
+
+        A click on a window's toolbar or menu first makes that window the active one; a hidden
+        frame never becomes active by itself, so ``activate`` (the default) does what the click
+        does.  A script of the extension (location user:uno_packages) has no document of its own:
+        its XSCRIPTCONTEXT.getDocument() is the desktop's current component, the active frame's
+        document.  ``current_is_doc`` says whether that was ``doc`` when the URI was dispatched."""
         d = self._doc(doc)
         helper = self.office.smgr.createInstanceWithContext("com.sun.star.frame.DispatchHelper", self.office.ctx)
+        frame = d.getCurrentController().getFrame()
+        if activate:
+            frame.activate()
+        current = self.office.desktop.getCurrentComponent()
         t0 = time.perf_counter()
-        res = helper.executeDispatch(d.getCurrentController().getFrame(), url, "", 0, ())
-        return {"seconds": time.perf_counter() - t0, "state": getattr(res, "State", None)}
+        res = helper.executeDispatch(frame, url, "", 0, ())
+        return {"seconds": time.perf_counter() - t0, "state": getattr(res, "State", None),
+                "current_is_doc": current is not None and current == d}
 
     def cmd_undo(self, doc):
         self._doc(doc).getUndoManager().undo()

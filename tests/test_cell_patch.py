@@ -97,3 +97,29 @@ def test_the_owned_declarations_agree_with_the_layout():
     assert layout.STUDY_EXTENTS["PayloadRange"][1] == layout.PAYLOAD_RANGE_COLS
     assert {s.name for s in layout.STUDY_SHEETS} == set(layout.STUDY_EXTENTS)
     assert {sheet for sheet, _cell in layout.OWNED_STYLES.values()} == {layout.INPUT_SHEET, layout.RUN_SHEET}
+
+
+def test_put_takes_numpy_scalars_as_plain_values_and_refuses_the_rest(tmp_path):
+    """np.float64/np.int64/np.bool_ become float/int/bool with the same value (a writer would
+    otherwise write ``repr``, np.float64(...) under numpy 2); arrays, dates and non-finite numbers
+    are refused with the cell named; the file writer then writes plain numbers."""
+    import datetime as dt
+
+    import numpy as np
+
+    from engine.xlsx.sheet import cell_xml
+    p = CellPatch()
+    x = np.float64(2994.4491658174393)
+    p.put("Input", "D24", x)
+    p.put("Input", "D25", np.int64(7))
+    p.put("Input", "D26", np.bool_(True))
+    p.put("Input", "D27", np.float32(0.5))
+    got = [w.value for w in p.writes]
+    assert [type(v) for v in got] == [float, int, bool, float]
+    assert got[0].hex() == float(x).hex() and got[1:] == [7, True, 0.5]
+    assert cell_xml("", "D24", got[0], None) == '<c r="D24"><v>2994.4491658174393</v></c>'
+    for bad in (np.array([1.0, 2.0]), [1.0], dt.date(2000, 1, 1), np.float64("nan"), float("inf")):
+        with pytest.raises(ValueError, match=r"Input!D28"):
+            p.put("Input", "D28", bad)
+    assert len(p.writes) == 4
+    assert CellPatch.from_json(p.to_json()) == p

@@ -195,24 +195,19 @@ def test_menu_and_toolbar(lo):
     assert ui["toolbar"]["org.tripfuel.extension.toolbar"] == want
 
 
-@pytest.mark.xfail(reason="known defect: on the workbook with the hidden RunState sheet, a dispatch of the "
-                          "script URI to a hidden document's frame runs nothing (invoke with the document works; "
-                          "see the closing note)", strict=False)
 def test_toolbar_dispatch_acts_on_its_document(lo, tmp_path):
-    """The toolbar and the menu dispatch the URI to the document's frame and pass no argument:
-    Run then acts on that document.  (Invoked from elsewhere without a document, a hidden
-    document is not the current one: a message, nothing written, nothing raised.)"""
-    import time
+    """The toolbar and the menu dispatch the URI to the document's frame and pass no argument.
+    A click makes that frame the active one (lo/session.py dispatch does what the click does), and
+    Run then acts on its document: the Figure 3.5 range.  Invoked from elsewhere without a document
+    while no frame is active (a hidden document is never the current one), it gives a message,
+    writes nothing and raises nothing."""
     doc, _ = _open_copy(lo, tmp_path)
     res = lo.invoke(doc, "run", with_doc=False)["result"]
     assert res["rc"] == -1 and "no spreadsheet is open" in res["message"]
-    lo.call("dispatch", doc=doc, url=lo_uno.URI.format("run"))
-    t0 = time.monotonic()
-    while True:   # a dispatch may return before the macro has finished
-        cells = lo.call("get", doc=doc, cells=[CELL["status_out"], CELL["range_out"]])["cells"]
-        if cells[0]["string"].startswith("OK") or time.monotonic() - t0 > 120:
-            break
-        time.sleep(0.5)
+    assert lo.call("get", doc=doc, cells=[CELL["range_out"]])["cells"][0]["type"] == "EMPTY"
+    sent = lo.call("dispatch", doc=doc, url=lo_uno.URI.format("run"))
+    assert sent["current_is_doc"] and sent["state"] == 1, sent   # 1: DispatchResultState.SUCCESS
+    cells = lo.call("get", doc=doc, cells=[CELL["status_out"], CELL["range_out"]])["cells"]
     assert cells[0]["string"].startswith("OK"), cells
     assert cells[1]["value"] == pytest.approx(2994.45, abs=0.01)   # Figure 3.5, tests/data/compare_regression.json
     lo.call("close", doc=doc)
