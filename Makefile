@@ -29,10 +29,11 @@ run: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest
 
-# The fast subset (at most about a minute): everything but the tests marked slow (LibreOffice,
-# SIGKILL, hypothesis at full size, the error catalogue through recalc; tests/conftest.py).
+# The fast subset: everything but the tests marked slow (LibreOffice, SIGKILL, hypothesis at full
+# size, the tests of more than about 2 s; tests/conftest.py), on every core (pytest-xdist).
+# About 1.5 min on 2 cores, where the whole suite (`make test`, one process) takes 9 min.
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -m "not slow" -n auto
 
 workbook: $(STAMP)
 	$(PY) -m engine.build -o workbook/aircraft.xlsx

@@ -26,15 +26,31 @@ def fresh_book(tmp_path_factory) -> Path:
 # --------------------------------------------------------------------------------------------
 SLOW_MODULES = {"test_libreoffice.py", "test_kill.py", "test_lo_extension.py", "test_calculators.py"}
 SLOW_NAME_PARTS = ("libreoffice", "soffice", "installed_command", "concurrent")
-# Whole parametrized tests of more than about 3 s in all (module::function): the error catalogue
-# through recalc (one workbook written per case; the CLI catalogue stays fast), batch's workers.
-SLOW_TESTS = {"test_errors_catalogue.py::test_recalc", "test_batch.py::test_cli_exit_codes"}
+# Tests of more than about 2 s (measured with --durations on a quiet 2-core machine), as
+# module::function (every case) or module::function[id] (one case).  The fast subset keeps one of
+# each kind: the CLI error catalogue (the recalc one writes a workbook per case), one change of
+# each stale-flag test through the ``formulas`` package (it recalculates the whole workbook, about
+# 3 s a case), the other recalc and study tests.
+SLOW_TESTS = {
+    "test_errors_catalogue.py::test_recalc", "test_batch.py::test_cli_exit_codes",
+    "test_stale_flag.py::test_formulas_flag_clear_after_the_next_run",
+    "test_stale_flag.py::test_formulas_same_value_does_not_count",
+    "test_stale_flag.py::test_failed_run_shows_its_error_not_the_flag",
+    *(f"test_stale_flag.py::test_formulas_flag_set_by_a_change[{case}-]" for case in (
+        "assumption", "choice", "unknown cleared", "table cell", "two table cells swapped",
+        "table cell cleared", "table policy")),
+    "test_lookups.py::test_cli_cff_nodes",
+    "test_studies.py::test_cli_tables_are_readable",
+    "test_sensitivity_doc.py::test_the_table_is_current",
+    "test_recalc.py::test_make_run_prints_the_range_of_solve",
+    "test_cruise_cli.py::test_cruise_study_json_and_png",
+}
 
 
 def _is_slow(item) -> bool:
     if item.path.name in SLOW_MODULES:
         return True
-    if f"{item.path.name}::{getattr(item, 'originalname', item.name)}" in SLOW_TESTS:
+    if {f"{item.path.name}::{getattr(item, 'originalname', item.name)}", f"{item.path.name}::{item.name}"} & SLOW_TESTS:
         return True
     name = item.name.lower()
     if any(part in name for part in SLOW_NAME_PARTS):
