@@ -62,7 +62,8 @@ def test_lrc_at_isa_plus_15_flies(m):
     levels = [s.detail for s in warm.segments if isinstance(s.detail, LevelCruise)]
     assert levels and levels[0].isa_dev_k == 15.0
     for p in levels[0].steps[:: max(1, len(levels[0].steps) // 5)]:
-        mach = cruisespeeds.schedule_mach(m.aircraft, 31000.0, p.weight_lb, "LRC")
+        with collecting():   # as in the solve: the cubic's neighbouring tables are a model note
+            mach = cruisespeeds.schedule_mach(m.aircraft, 31000.0, p.weight_lb, "LRC")
         assert p.mach == pytest.approx(mach, abs=1e-12)
         assert p.tas_kt == pytest.approx(airspeed.tas_from_mach(mach, 31000.0, 15.0), rel=1e-12)
 

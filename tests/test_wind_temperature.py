@@ -284,13 +284,18 @@ def test_payload_range_wind_overlay(book, tmp_path):
 
 
 def test_studies_fly_the_workbook_atmosphere(book):
-    """The drag study's 0 % row is the plain solve with the workbook's wind and ΔT."""
+    """The drag study's 0 % row is the plain solve with the workbook's wind and ΔT.  The take-off
+    W/δ (247830 lb, as in Figure 3.5) is above Table A.12's grid: the extrapolation is declared."""
     from engine import studies
+    from macros.diagnostics import collecting
     m = model.load(book, {"wind_kt": -40, "isa_dev_k": 10})
-    st_ = studies.drag_study(m.aircraft, m.inputs, (0.0, 2.0), fuel_lb=70000.0, payload_lb=50000.0)
-    plain = solve(m, fuel_in=70000.0, payload_in=50000.0)
+    with collecting() as c:
+        st_ = studies.drag_study(m.aircraft, m.inputs, (0.0, 2.0), fuel_lb=70000.0, payload_lb=50000.0)
+        plain = solve(m, fuel_in=70000.0, payload_in=50000.0)
+        still = solve(model.load(book), fuel_in=70000.0, payload_in=50000.0)
     assert st_["rows"][0]["range_nm"] == plain.range_nm
-    assert plain.range_nm < solve(model.load(book), fuel_in=70000.0, payload_in=50000.0).range_nm
+    assert plain.range_nm < still.range_nm
+    assert any(w.startswith("Table A.12 ") and "w_delta_lb 247830 lb outside" in w for w in c.messages()), c.messages()
 
 
 def test_isa_and_speed_commands_take_the_deviation():
