@@ -291,6 +291,14 @@ class Server:
             b = bars.getByName(n)
             out["toolbar"][n] = [[b.getByName(k).getByName("Title"), b.getByName(k).getByName("URL")]
                                  for k in sorted(b.getElementNames())]
+        states = cp.createInstanceWithArguments("com.sun.star.configuration.ConfigurationAccess",
+                                                (_prop("nodepath", "/org.openoffice.Office.UI.CalcWindowState/UIElements/States"),))
+        out["calc_window_state"] = {}
+        for n in out["toolbar"]:
+            key = "private:resource/toolbar/addon_" + n
+            if states.hasByName(key):
+                st = states.getByName(key)
+                out["calc_window_state"][key] = {p: st.getByName(p) for p in ("UIName", "Docked", "DockingArea", "DockPos", "Visible")}
         return out
 
     def cmd_add_button(self, doc, sheet, label, uri):

@@ -16,7 +16,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "lo"
-FILES = ("META-INF/manifest.xml", "description.xml", "description-en.txt", "Addons.xcu", "python/tripfuel.py",
+FILES = ("META-INF/manifest.xml", "description.xml", "description-en.txt", "Addons.xcu", "CalcWindowState.xcu", "python/tripfuel.py",
          "python/pythonpath/tripfuel_engine.py", "python/pythonpath/tripfuel_uno.py")
 
 

@@ -187,12 +187,16 @@ def test_install_records_the_engine_and_uninstall_removes_it(tmp_path):
 
 
 def test_menu_and_toolbar(lo):
-    """The tripfuel menu and toolbar: Run, Check, Payload-range, Drag study, each its script URI."""
+    """The tripfuel menu and toolbar: Run, Check, Payload-range, Drag study, each its script URI;
+    the toolbar's name and place in Calc."""
     ui = lo.call("addons")
     want = [["Run", lo_uno.URI.format("run")], ["Check", lo_uno.URI.format("check")],
             ["Payload-range", lo_uno.URI.format("payload_range")], ["Drag study", lo_uno.URI.format("drag_study")]]
     assert ui["menu"]["org.tripfuel.extension.menu"] == ["tripfuel"] + want
     assert ui["toolbar"]["org.tripfuel.extension.toolbar"] == want
+    # named "tripfuel" (not "Add-On 1") and docked at the top, below the Formatting bar
+    assert ui["calc_window_state"]["private:resource/toolbar/addon_org.tripfuel.extension.toolbar"] == {
+        "UIName": "tripfuel", "Docked": True, "DockingArea": 0, "DockPos": "0,2", "Visible": True}
 
 
 def test_toolbar_dispatch_acts_on_its_document(lo, tmp_path):

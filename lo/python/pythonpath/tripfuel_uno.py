@@ -92,6 +92,22 @@ def _cell_value(value):
     return str(value)
 
 
+def _sheet_order(doc, patch, values):
+    """The sheets the patch clears or writes, in the patch's order, the active sheet first."""
+    order = []
+    for name in [c[0] for c in patch.get("clears", [])] + list(values):
+        if name not in order:
+            order.append(name)
+    try:
+        active = doc.getCurrentController().getActiveSheet().getName()
+    except Exception:
+        active = None
+    if active in order:
+        order.remove(active)
+        order.insert(0, active)
+    return order
+
+
 def apply_patch(doc, patch, title="tripfuel Run", style_cells=None):
     """Apply a CellPatch (its JSON form as a dict) to ``doc``: the block clears first, then the
     writes (the last write of a cell wins, as in the file writer), then their styles.
@@ -134,17 +150,24 @@ def apply_patch(doc, patch, title="tripfuel Run", style_cells=None):
     doc.addActionLock()
     undo.enterUndoContext(title)
     try:
-        for name, anchor, cols, rows in patch.get("clears", []):
+        # Sheet by sheet, the user's sheet first: its clears, then its writes (a sheet's clears
+        # always come before its writes, as the patch orders them).  An Undo shows the cells of
+        # the first action done, so one Undo leaves the user on the sheet where they pressed Run.
+        for name in _sheet_order(doc, patch, values):
+            for sname, anchor, cols, rows in patch.get("clears", []):
+                if sname != name:
+                    continue
+                sh = sheet(name)
+                c0, r0 = cell_pos(anchor)
+                last = sh.getRows().getCount() - 1
+                if cols > 0 and rows > 0:
+                    r1 = min(r0 + rows - 1, last)
+                    sh.getCellRangeByPosition(c0, r0, c0 + cols - 1, r1).clearContents(BLOCK)
+                    cleared_boxes.append((name, r0, c0, r1, c0 + cols - 1))
+            if name not in values:
+                continue
             sh = sheet(name)
-            c0, r0 = cell_pos(anchor)
-            last = sh.getRows().getCount() - 1
-            if cols > 0 and rows > 0:
-                r1 = min(r0 + rows - 1, last)
-                sh.getCellRangeByPosition(c0, r0, c0 + cols - 1, r1).clearContents(BLOCK)
-                cleared_boxes.append((name, r0, c0, r1, c0 + cols - 1))
-        for name, cells in values.items():
-            sh = sheet(name)
-            for (r, c), v in cells.items():
+            for (r, c), v in values[name].items():
                 cell = sh.getCellByPosition(c, r)
                 if isinstance(v, float):
                     cell.setValue(v)
