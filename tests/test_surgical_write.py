@@ -346,6 +346,33 @@ def test_mode_and_owner_are_kept(book):
     assert (st.st_uid, st.st_gid, stat.S_IMODE(st.st_mode)) == (65534, 65534, 0o640)
 
 
+@pytest.mark.parametrize("who", ["owner", "group"])
+def test_an_owner_or_group_that_cannot_be_kept_is_refused(book, monkeypatch, who):
+    """As a user who is not root: chown refuses to give the new file the old one's owner, or a
+    group the user is not in.  The message names which (owner or group) and the way out."""
+    st = os.stat(book)
+    if who == "owner":   # tripfuel runs as another user than the file's
+        monkeypatch.setattr(os, "getuid", lambda: st.st_uid + 4242)
+    else:                # the file is the user's, its group is not one of theirs
+        monkeypatch.setattr(os, "getuid", lambda: st.st_uid)
+        monkeypatch.setattr(os, "getgid", lambda: st.st_gid + 4242)
+
+    def refuse(*a):
+        raise PermissionError(1, "Operation not permitted")
+    monkeypatch.setattr(os, "fchown", refuse)
+    data = book.read_bytes()
+    rc, out, err = run_cli("recalc", book)
+    assert rc == 2
+    msg = one_line(err)
+    if who == "owner":
+        assert f"belongs to another user (uid {st.st_uid})" in msg and "change its owner" in msg
+    else:
+        assert f"has the group gid {st.st_gid}, which you are not in" in msg and "chgrp" in msg
+    assert "-o" in msg and "not changed" in msg
+    assert book.read_bytes() == data
+    assert not [p for p in book.parent.iterdir() if p.name.startswith(".tripfuel-tmp-")]
+
+
 def test_an_edit_saved_during_the_run_is_not_lost(book, monkeypatch):
     theirs = None
     real = xwrite.patched_bytes

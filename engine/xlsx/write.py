@@ -164,8 +164,12 @@ def _keep_owner(fd: int, st, target: Path) -> None:
         try:
             os.fchown(fd, st.st_uid, st.st_gid)
         except PermissionError:
-            raise InputError(f"{target}: belongs to another user (uid {st.st_uid}); replacing it would change "
-                             f"its owner; run tripfuel as that user, or write with -o; {_UNCHANGED}") from None
+            if st.st_uid != os.getuid():
+                raise InputError(f"{target}: belongs to another user (uid {st.st_uid}); replacing it would change "
+                                 f"its owner; run tripfuel as that user, or write with -o; {_UNCHANGED}") from None
+            raise InputError(f"{target}: has the group gid {st.st_gid}, which you are not in; replacing it would "
+                             f"change its group; give it one of your groups (chgrp), or write with -o; "
+                             f"{_UNCHANGED}") from None
     os.fchmod(fd, st.st_mode & 0o7777)
 
 
