@@ -111,6 +111,7 @@ def _command(name, args):
             raise TripfuelLOError("this document is not a tripfuel workbook (it has no defined name %s); open "
                                   "workbook/aircraft.xlsx or a copy of it" % STATUS_NAME)
         engine = load_engine(_ctx())
+        _enter_typed_input(doc)
         indicator = _indicator(doc, "tripfuel: %s..." % title)
         try:
             rc, patch, message, (t_store, t_engine) = run_engine(doc, engine, command)
@@ -201,6 +202,34 @@ def _frame_window(doc):
         return window if window.isVisible() else None
     except Exception:
         return None
+
+
+def _enter_typed_input(doc):
+    """A value still being typed into a cell when the toolbar's button is clicked (the cell editor
+    open, nothing in the cell yet) is entered first, as Enter would enter it, so that the command
+    runs on what the user sees.  LibreOffice's .uno:Deselect ends the cell input; the selection is
+    put back.  Only in a visible window: a hidden or headless document has no cell editor."""
+    window = _frame_window(doc)
+    if window is None:
+        return
+    try:
+        controller = doc.getCurrentController()
+        selection = controller.getSelection()
+        ctx = _ctx()
+        helper = ctx.ServiceManager.createInstanceWithContext("com.sun.star.frame.DispatchHelper", ctx)
+        helper.executeDispatch(controller.getFrame(), ".uno:Deselect", "", 0, ())
+        if not _one_cell(selection):   # Deselect keeps the cell cursor; a marked block is marked again
+            controller.select(selection)
+    except Exception:
+        pass
+
+
+def _one_cell(selection):
+    try:
+        a = selection.getRangeAddress()
+        return a.StartColumn == a.EndColumn and a.StartRow == a.EndRow
+    except Exception:
+        return False   # several ranges, or a shape
 
 
 def _message_box(doc, title, text, error=False):
