@@ -77,6 +77,7 @@ class OpenpyxlSource:
         self.sheetnames = list(wb.sheetnames)
         self._upper = {k.upper(): k for k in wb.defined_names}
         self.areas = areas or {}   # sheet -> (last row, last column) read of a trimmed sheet
+        self._sheet_cells = {}     # sheet -> its worksheet's cell dict (openpyxl's wb[name] is a linear search)
 
     def cell(self, sheet: str, row: int, col: int):
         area = self.areas.get(sheet)
@@ -84,7 +85,10 @@ class OpenpyxlSource:
             raise InputError(f"{sheet}!{col_letters(col)}{row}: outside the area tripfuel reads of sheet {sheet} "
                              f"(A1:{col_letters(area[1])}{area[0]}), which holds more than "
                              f"{BIG_PART_BYTES // 2 ** 20} MB of cells; refer to cells inside it")
-        c = self.wb[sheet]._cells.get((row, col))   # never creates the cell
+        cells = self._sheet_cells.get(sheet)
+        if cells is None:
+            cells = self._sheet_cells[sheet] = self.wb[sheet]._cells
+        c = cells.get((row, col))   # never creates the cell
         return None if c is None else c.value
 
     def value(self, sheet: str, ref: str):
