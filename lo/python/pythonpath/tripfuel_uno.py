@@ -109,8 +109,9 @@ def _sheet_order(doc, patch, values):
 
 
 def apply_patch(doc, patch, title="tripfuel Run", style_cells=None):
-    """Apply a CellPatch (its JSON form as a dict) to ``doc``: the block clears first, then the
-    writes (the last write of a cell wins, as in the file writer), then their styles.
+    """Apply a CellPatch (its JSON form as a dict) to ``doc``: sheet by sheet (the active sheet
+    first), the sheet's block clears, then its writes (the last write of a cell wins, as in the
+    file writer); then the styles and the defined names.
 
     One undo context, so that one Undo restores the previous cells; the controllers are locked
     (no repaint while writing) and the selection and view are not touched.  Values go cell by cell
