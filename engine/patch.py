@@ -113,7 +113,7 @@ def plain_value(sheet: str, cell: str, value):
         return value
     if isinstance(value, str):
         return str(value)
-    if isinstance(value, bool) or getattr(getattr(value, "dtype", None), "kind", "") == "b":
+    if getattr(getattr(value, "dtype", None), "kind", "") == "b":   # np.bool_ (a plain bool returned above)
         return bool(value)
     if isinstance(value, numbers.Integral):
         return int(value)

@@ -19,15 +19,23 @@ LO_PYTHON = os.environ.get("TRIPFUEL_LO_PYTHON", "/usr/bin/python3")
 URI = "vnd.sun.star.script:tripfuel.oxt|python|tripfuel.py${}?language=Python&location=user:uno_packages"
 
 
-def available() -> str:
-    """'' when LibreOffice, its Python and python3-uno are there, else why not."""
-    if shutil.which("soffice") is None:
-        return "LibreOffice (soffice) is not installed; .ci/run installs libreoffice-calc-nogui"
+def uno_python() -> str:
+    """'' when LibreOffice's Python can import uno (python3-uno; no soffice needed), else why not."""
     if not os.access(LO_PYTHON, os.X_OK):
         return f"{LO_PYTHON} (LibreOffice's Python) is missing"
     r = subprocess.run([LO_PYTHON, "-c", "import uno"], capture_output=True)
     if r.returncode:
-        return "python3-uno is not installed (import uno fails in /usr/bin/python3)"
+        return f"python3-uno is not installed (import uno fails in {LO_PYTHON})"
+    return ""
+
+
+def available() -> str:
+    """'' when LibreOffice, its Python and python3-uno are there, else why not."""
+    if shutil.which("soffice") is None:
+        return "LibreOffice (soffice) is not installed; .ci/run installs libreoffice-calc-nogui"
+    why = uno_python()
+    if why:
+        return why
     if not Path("/usr/lib/libreoffice/program/pythonscript.py").exists():
         return "libreoffice-script-provider-python is not installed (Python macros cannot run)"
     return ""

@@ -86,8 +86,8 @@ SHEETS = ["Input", "main", "subcruise", "A.1"]
 
 
 def _log(active: str) -> list:
-    why = lo_uno.available()
-    if why.startswith(("LibreOffice (soffice)", lo_uno.LO_PYTHON, "python3-uno")):
+    why = lo_uno.uno_python()
+    if why:
         pytest.skip(why)
     res = subprocess.run([lo_uno.LO_PYTHON, "-c", SCRIPT, str(PYTHONPATH),
                           json.dumps({"sheets": SHEETS, "active": active, "patch": PATCH})],

@@ -28,11 +28,12 @@ from engine import book as bookio
 from engine import layout, recalc, stale
 
 import lo_util  # noqa: E402  (tests/ is on sys.path)
+import lo_uno  # noqa: E402
 
 formulas = pytest.importorskip("formulas")
 
 HERE = Path(__file__).resolve().parent
-SYSTEM_PYTHON = "/usr/bin/python3"
+SYSTEM_PYTHON = lo_uno.LO_PYTHON   # LibreOffice's Python (python3-uno)
 STATUS = layout.FIELD_BY_NAME["status_out"]
 MESSAGE = layout.FIELD_BY_NAME["run_status_out"]
 FUEL = layout.FIELD_BY_NAME["fuel_in"].cell
@@ -205,14 +206,10 @@ def uno(book: Path, steps: list, tmp: Path) -> list:
     return json.loads(res.stdout.strip().splitlines()[-1])["reads"]
 
 
-def _uno_available() -> bool:
-    if not lo_util.available() or not Path(SYSTEM_PYTHON).exists():
-        return False
-    return subprocess.run([SYSTEM_PYTHON, "-c", "import uno"], capture_output=True).returncode == 0
-
-
-lo = pytest.mark.skipif(not _uno_available(), reason="LibreOffice (soffice) with python3-uno is not installed; "
-                                                     ".ci/run installs libreoffice-calc-nogui and python3-uno")
+_NO_UNO = "" if not lo_util.available() else lo_uno.uno_python()
+lo = pytest.mark.skipif(not lo_util.available() or bool(_NO_UNO),
+                        reason=_NO_UNO or "LibreOffice (soffice) is not installed; .ci/run installs "
+                                          "libreoffice-calc-nogui and python3-uno")
 
 
 @pytest.mark.slow
